@@ -1,0 +1,54 @@
+"""The ``wheelset-mj`` command: one sub-command per module in ``wheelset_mj.commands``.
+
+Every sub-command takes ``--params FILE``, repeated ``--set section.key=value`` and
+``--support track|rollers``. Errors a user can fix (``WheelsetError``, ``ContactInputError``)
+print one line, ``wheelset-mj: error: ...``, and exit with code 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from contact_plugin.errors import ContactInputError
+from wheelset_mj.commands import COMMAND_MODULES
+from wheelset_mj.errors import WheelsetError
+
+EXIT_USAGE = 2
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every registered sub-command."""
+    from wheelset_mj.commands.common import common_parent_parser
+
+    parser = argparse.ArgumentParser(
+        prog="wheelset-mj",
+        description="Railway wheelset on tangent track vs a roller rig (MuJoCo + Kalker).",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    parent = common_parent_parser()
+    for name in COMMAND_MODULES:
+        module = importlib.import_module(f"wheelset_mj.commands.{name}")
+        module.register(sub, parent)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the process exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        code: int = args.handler(args)
+    except (WheelsetError, ContactInputError) as exc:
+        print(f"wheelset-mj: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("wheelset-mj: interrupted", file=sys.stderr)
+        return 130
+    return code
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

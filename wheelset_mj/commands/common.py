@@ -1,0 +1,63 @@
+"""Options and helpers shared by every sub-command."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from typing import Any
+
+from wheelset_mj.params import REFERENCE_PARAMS, Params, load_params
+
+
+def common_parent_parser() -> argparse.ArgumentParser:
+    """``--params``, ``--set`` and ``--support``, shared by every sub-command."""
+    parent = argparse.ArgumentParser(add_help=False)
+    parent.add_argument(
+        "--params",
+        metavar="FILE",
+        default=str(REFERENCE_PARAMS),
+        help="TOML parameter set (default: models/params/paper_dicone.toml)",
+    )
+    parent.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="SECTION.KEY=VALUE",
+        help="override one parameter, e.g. --set material.friction_coefficient=0.4 (repeatable)",
+    )
+    parent.add_argument(
+        "--support",
+        choices=["track", "rollers"],
+        default=None,
+        help="support under the wheels (default: the parameter set's support.kind)",
+    )
+    return parent
+
+
+def params_from_args(args: argparse.Namespace) -> Params:
+    """Load the parameter set, apply ``--set`` overrides, then ``--support``."""
+    params = load_params(args.params)
+    if args.overrides:
+        params = params.with_overrides(list(args.overrides))
+    if args.support is not None:
+        params = params.with_support(args.support)
+    return params
+
+
+def _json_safe(value: Any) -> Any:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_json_safe(v) for v in value]
+    if hasattr(value, "item") and callable(value.item):
+        return _json_safe(value.item())
+    return value
+
+
+def dump_json(payload: dict[str, Any]) -> str:
+    """JSON text with non-finite floats as null and numpy scalars as plain numbers."""
+    return json.dumps(_json_safe(payload), indent=2)
