@@ -1,0 +1,123 @@
+"""Hertz: closed forms (sphere on plane), the cylinder limit, symmetry, the paper's Tables 1-2."""
+
+import math
+
+import pytest
+
+from contact_plugin.errors import ContactInputError
+from contact_plugin.hertz import (
+    effective_modulus,
+    hertz_normal_force,
+    hertz_normal_force_nb,
+    hertz_patch,
+    hertz_semi_axes_nb,
+    hertz_shape,
+    nominal_curvatures,
+)
+
+E, NU = 2.1e11, 0.3
+N1 = 1618 * 9.81 / 2  # Table 1 load per wheel
+N2 = (1618 + 11000) * 9.81 / 2  # Table 2
+
+
+def test_sphere_on_plane_closed_form():
+    """Johnson eq 4.22-4.23: A = B = 1/(2R): a = (3NR/(4E*))^(1/3), delta = a^2/R."""
+    r, n = 0.3, 5000.0
+    p = hertz_patch(1 / (2 * r), 1 / (2 * r), n, E, NU)
+    a_exact = (3 * n * r / (4 * effective_modulus(E, NU))) ** (1 / 3)
+    assert p.a == pytest.approx(a_exact, rel=1e-6) and p.b == pytest.approx(a_exact, rel=1e-6)
+    assert p.approach == pytest.approx(a_exact**2 / r, rel=1e-6)
+    assert p.peak_pressure == pytest.approx(3 * n / (2 * math.pi * a_exact**2), rel=1e-6)
+    assert p.eccentricity == 0.0
+
+
+def test_nearly_circular_is_continuous():
+    """A/B -> 1: no 0/0; the semi-axes approach the sphere's smoothly."""
+    r, n = 0.3, 5000.0
+    a0 = hertz_patch(1 / (2 * r), 1 / (2 * r), n, E, NU).a
+    for eps in (1e-3, 1e-6, 1e-9):
+        p = hertz_patch((1 - eps) / (2 * r), 1 / (2 * r), n, E, NU)
+        assert p.a > p.b and p.a == pytest.approx(a0, rel=2 * eps)
+
+
+def test_cylinder_limit():
+    """A/B -> 0 (Johnson 4.2: line contact): p0 / (E* b) -> B (cylinder: b^2 = 4P'R/(pi E*),
+    p0 = E* b / (2R)), and A/B -> k^2 (ln(4/k) - 1) with k = b/a (K ~ ln(4/k), E ~ 1)."""
+    b_cap, n = 1 / (2 * 0.3), 5000.0
+    es = effective_modulus(E, NU)
+    for ratio in (1e-6, 1e-8, 1e-10):
+        p = hertz_patch(ratio * b_cap, b_cap, n, E, NU)
+        # both errors vanish like A/B (measured: about 0.5 A/B)
+        assert p.peak_pressure / (es * p.b) == pytest.approx(b_cap, rel=max(1e-6, ratio))
+        k = p.b / p.a
+        assert ratio == pytest.approx(k * k * (math.log(4 / k) - 1), rel=max(1e-6, ratio))
+
+
+def test_swapping_curvatures_swaps_axes():
+    p = hertz_patch(1.2, 3.4, 7000.0, E, NU)
+    q = hertz_patch(3.4, 1.2, 7000.0, E, NU)
+    assert p.a == pytest.approx(q.b, rel=1e-12) and p.b == pytest.approx(q.a, rel=1e-12)
+    assert p.approach == pytest.approx(q.approach, rel=1e-12)
+
+
+def test_force_approach_law_and_numba_twin():
+    s = hertz_shape(1.0863, 1.6667, E, NU)
+    p = hertz_patch(1.0863, 1.6667, N1, E, NU)
+    n, k = hertz_normal_force(p.approach, s.hertz_constant)
+    assert n == pytest.approx(N1, rel=1e-10)
+    assert k == pytest.approx(p.normal_stiffness, rel=1e-10)
+    h = 1e-9 * p.approach
+    fd = (hertz_normal_force(p.approach + h, s.hertz_constant)[0]
+          - hertz_normal_force(p.approach - h, s.hertz_constant)[0]) / (2 * h)
+    assert k == pytest.approx(fd, rel=1e-5)
+    assert hertz_normal_force(-1e-6, s.hertz_constant) == (0.0, 0.0)
+    assert hertz_normal_force_nb(math.nan, s.hertz_constant) == (0.0, 0.0)
+    a, b = hertz_semi_axes_nb(N1, s.a_per_cbrt_load, s.b_per_cbrt_load)
+    assert a == pytest.approx(p.a, rel=1e-12) and b == pytest.approx(p.b, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("support", "load", "paper_a"),
+    [(math.inf, N1, 3.1e-3), (0.9, N1, 2.5e-3), (math.inf, N2, 6.1e-3), (0.9, N2, 5.0e-3)],
+)
+def test_paper_semi_axis_a(support, load, paper_a):
+    """Paper, Tables 1-2, row a (r0 0.46, gamma0 0.035, R_R 0.30, r_r 0.90; E, nu per ERRATA)."""
+    a_cap, b_cap = nominal_curvatures(0.46, 0.035, support, 0.30)
+    assert hertz_patch(a_cap, b_cap, load, E, NU).a == pytest.approx(paper_a, rel=0.015)
+
+
+def test_paper_semi_axis_b_is_high():
+    """Paper, Tables 1-2, row b: printed 2.4 / 2.5 mm (Table 1) and 4.7 / 5.0 mm (Table 2).
+
+    Hertz with the same data gives b = 2.315 / 2.486 mm and 4.590 / 4.929 mm: the printed track
+    values are 3.7 % and 2.4 % high, the roller ones 0.6 % and 1.4 % (ERRATA.md: 2-3 %). Our b
+    with our a reproduce the paper's own f11, f22, f23 to about 1 % (test_kalker), while the
+    printed b would raise f11 and f22 by 2-4 %: the printed b is inconsistent with the printed
+    f, so we keep Hertz's value and hold here how far the print is off.
+    """
+    expected = {(math.inf, N1): 2.4e-3, (0.9, N1): 2.5e-3, (math.inf, N2): 4.7e-3,
+                (0.9, N2): 5.0e-3}
+    for (support, load), printed in expected.items():
+        a_cap, b_cap = nominal_curvatures(0.46, 0.035, support, 0.30)
+        b = hertz_patch(a_cap, b_cap, load, E, NU).b
+        assert 0.0 < (printed - b) / b < 0.04
+
+
+def test_meusnier_option():
+    """cos(gamma0)/r0 vs the paper's 1/r0: A differs by the factor cos(gamma0) on track."""
+    a1, _ = nominal_curvatures(0.46, 0.035, math.inf, 0.30, meusnier=True)
+    a2, _ = nominal_curvatures(0.46, 0.035, math.inf, 0.30, meusnier=False)
+    assert a1 / a2 == pytest.approx(math.cos(0.035), rel=1e-14)
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [dict(curvature_x=-1.0), dict(normal_load=0.0), dict(youngs_modulus=0.0),
+     dict(poisson_ratio=0.5), dict(poisson_ratio=-0.1), dict(normal_load=math.nan)],
+)
+def test_bad_input(kwargs):
+    args = dict(curvature_x=1.0, curvature_y=2.0, normal_load=1000.0, youngs_modulus=E,
+                poisson_ratio=NU)
+    args.update(kwargs)
+    with pytest.raises(ContactInputError):
+        hertz_patch(**args)

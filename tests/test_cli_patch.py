@@ -1,0 +1,62 @@
+"""``wheelset-mj patch`` and ``tables`` through a real subprocess."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+KEYS = {"normal_load", "a", "b", "a_over_b", "c11", "c22", "c23", "c33", "f11", "f22", "f23",
+        "f33", "creepage", "friction_coefficient", "forces", "adhesion_fraction"}
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "wheelset_mj.cli", *args], capture_output=True, text=True
+    )
+
+
+def test_patch_json_defaults_rollers():
+    """Defaults: N = m g / 2, the paper's Table 3 creepages, spin gamma0 (1/r0 + 1/r_r)."""
+    out = run_cli("patch", "--support", "rollers", "--json")
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout)
+    assert set(d) == KEYS
+    assert set(d["creepage"]) == {"longitudinal", "lateral", "spin"}
+    assert set(d["forces"]) == {"Tx", "Ty", "Mz"}
+    assert d["normal_load"] == pytest.approx(1618 * 9.81 / 2)
+    assert d["creepage"]["spin"] == pytest.approx(0.035 * (1 / 0.46 + 1 / 0.9))
+    assert d["a"] == pytest.approx(2.5e-3, rel=0.015)
+    assert d["forces"]["Tx"] < 0 and 0 <= d["adhesion_fraction"] <= 1
+
+
+def test_patch_linear_model_and_text():
+    out = run_cli("patch", "--model", "linear", "--creepage", "1e-3", "0", "0", "--json",
+                  "--normal-load", "50000")
+    d = json.loads(out.stdout)
+    assert d["forces"]["Tx"] == pytest.approx(-d["f11"] * 1e-3, rel=1e-12)
+    assert d["normal_load"] == 50000
+    text = run_cli("patch", "--grid", "10", "10")
+    assert text.returncode == 0 and "Tx =" in text.stdout
+
+
+@pytest.mark.parametrize(
+    ("args", "word"),
+    [(("--normal-load", "-5"), "normal_load"), (("--creepage", "nan", "0", "0"), "creepage"),
+     (("--set", "material.friction_coefficient=0"), "friction_coefficient"),
+     (("--set", "material.poisson_ratio=0.5"), "poisson_ratio"),
+     (("--set", "support.profile_radius=-0.3"), "profile_radius"),
+     (("--set", "material.youngs_modulus=0"), "youngs_modulus")],
+)
+def test_patch_bad_input_one_line_exit_2(args, word):
+    out = run_cli("patch", *args)
+    assert out.returncode == 2
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and word in lines[0] and "Traceback" not in out.stderr
+
+
+def test_tables_to_file(tmp_path):
+    path = tmp_path / "t.md"
+    out = run_cli("tables", "--out", str(path))
+    assert out.returncode == 0, out.stderr
+    assert path.read_text().count("## Table") == 4

@@ -1,0 +1,374 @@
+"""The rerun recorder: what it writes is what the run produced, read back with rerun's own reader.
+
+Recordings are read with ``rerun.chunk.RrdReader(path).stream()`` (TOOLING_NOTES.md, rerun
+0.41). The fake runs below drive a ``Recorder`` exactly as ``Simulation.run`` does (start,
+sample after every kept sample, finish on every exit) with synthetic samples whose values are
+known in closed form, so every comparison has a traceable expected value.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any
+
+import numpy as np
+import pytest
+
+pytest.importorskip("rerun")
+
+from rerun.chunk import RrdReader  # noqa: E402
+
+from wheelset_mj.forces import (  # noqa: E402
+    N_WHEEL_OUTPUTS,
+    OUT_A,
+    OUT_ADHESION,
+    OUT_B,
+    OUT_FX,
+    OUT_MZ,
+    OUT_N,
+    OUT_NX,
+    OUT_PX,
+    OUT_SPIN,
+    OUT_TX,
+    OUT_TY,
+    OUT_VX,
+    OUT_VY,
+)
+from wheelset_mj.model import Dof  # noqa: E402
+from wheelset_mj.params import SupportKind, reference_params  # noqa: E402
+from wheelset_mj.recorder import (  # noqa: E402
+    TIMELINE,
+    Recorder,
+    contact_frames,
+    patch_images,
+    record_result,
+    wheelset_quaternions,
+)
+
+SPEED = 30.0  # V [m/s]
+FREQ = 3.0  # synthetic hunting frequency [Hz]
+
+
+# ---------------------------------------------------------------------------------------------
+# Synthetic runs
+
+
+class _Samples:
+    def __init__(self, n: int) -> None:
+        self.time = np.zeros(n)
+        self.qpos = np.zeros((n, 6))
+        self.spin_rate = np.zeros(n)
+        self.wheels = np.zeros((n, 2, N_WHEEL_OUTPUTS))
+
+
+def _fill(s: _Samples, k: int, t: float, params: Any) -> None:
+    """Closed-form synthetic sample k at time t: v = 2 mm sin(2 pi f t), psi, phi follow."""
+    r0 = params.wheelset.rolling_radius
+    a0 = params.wheelset.contact_half_distance
+    om = 2.0 * math.pi * FREQ
+    s.time[k] = t
+    s.qpos[k] = [1e-5 * t, 2e-3 * math.sin(om * t), -1e-4, 1e-3 * math.cos(om * t),
+                 -1e-4 * math.sin(om * t), SPEED / r0 * t]
+    s.spin_rate[k] = SPEED / r0
+    for j, sign in enumerate((-1.0, 1.0)):
+        w = s.wheels[k, j]
+        w[OUT_N] = 4.0e4 + 5.0e3 * sign * math.sin(om * t)
+        w[OUT_TX] = -sign * 2.0e3 * math.cos(om * t)
+        w[OUT_TY] = -1.5e3 * math.sin(om * t)
+        w[OUT_MZ] = 3.0 * sign
+        w[OUT_VX] = sign * 1e-3 * math.cos(om * t)
+        w[OUT_VY] = 1e-3 * math.sin(om * t)
+        w[OUT_SPIN] = -sign * params.wheelset.cone_angle / r0
+        w[OUT_PX:OUT_PX + 3] = [0.0, sign * a0 + s.qpos[k, 1], -r0]
+        w[OUT_NX:OUT_NX + 3] = [0.0, -sign * math.sin(0.035), math.cos(0.035)]
+        w[OUT_FX:OUT_FX + 3] = [w[OUT_TX], w[OUT_TY], w[OUT_N]]
+        w[OUT_ADHESION] = 0.6 + 0.1 * sign
+        w[OUT_A] = 6.0e-3
+        w[OUT_B] = 4.5e-3
+
+
+@dataclass
+class _FakeResult:
+    """What a Recorder reads from a Result (``len(time)``, status, duration, counts)."""
+
+    time: np.ndarray
+    status: Any
+    message: str
+    steps: int
+    wall_time: float = 0.0
+
+    @property
+    def duration(self) -> float:
+        return float(self.time[-1]) if self.time.size else 0.0
+
+
+@dataclass
+class _FakeSim:
+    params: Any
+    samples: _Samples
+    speed: float = SPEED
+    dt: float = 5e-4
+    stopped: bool = field(default=False)
+
+    def stop(self) -> None:
+        self.stopped = True
+
+
+def _fake_run(path: Path, n: int, rate: float = 1000.0, support: str = "track",
+              interrupt_at: int | None = None, **recorder_kwargs: Any) -> _FakeSim:
+    """Drive a Recorder like ``Simulation.run``: start, sample(0..), finish on every exit.
+    ``interrupt_at``: raise KeyboardInterrupt in the loop at that sample (caught like the
+    simulation does, then ``finish``)."""
+    params = reference_params().with_support(support)
+    sim = _FakeSim(params, _Samples(n))
+    rec = Recorder(path, **recorder_kwargs)
+    kept = 0
+    status = SimpleNamespace(value="completed")
+    rec.start(sim)  # type: ignore[arg-type]
+    try:
+        for k in range(n):
+            if interrupt_at is not None and k == interrupt_at:
+                raise KeyboardInterrupt
+            _fill(sim.samples, k, k / rate, params)
+            kept = k + 1
+            rec.sample(sim, k)  # type: ignore[arg-type]
+    except KeyboardInterrupt:
+        status = SimpleNamespace(value="interrupted")
+    result = _FakeResult(sim.samples.time[:kept].copy(), status, str(status.value), kept)
+    rec.finish(sim, result)  # type: ignore[arg-type]
+    return sim
+
+
+# ---------------------------------------------------------------------------------------------
+# Reading back
+
+
+def _read(path: Path) -> dict[str, list[Any]]:
+    """entity path -> list of (times [ns] or None, record batch) for every chunk."""
+    out: dict[str, list[Any]] = {}
+    for chunk in RrdReader(path).stream():
+        out.setdefault(chunk.entity_path, []).append(chunk.to_record_batch())
+    return out
+
+
+def _series(chunks: dict[str, list[Any]], entity: str, column: str) -> tuple[np.ndarray, list]:
+    """(times [s], values per row) of one component column across the chunks of ``entity``."""
+    times: list[int] = []
+    values: list[Any] = []
+    for rb in chunks[entity]:
+        if TIMELINE not in rb.schema.names or column not in rb.schema.names:
+            continue
+        import pyarrow as pa
+
+        times.extend(rb.column(TIMELINE).cast(pa.int64()).to_pylist())
+        values.extend(rb.column(column).to_pylist())
+    order = np.argsort(times, kind="stable")
+    return np.asarray(times)[order] * 1e-9, [values[i] for i in order]
+
+
+def _at(times: np.ndarray, values: list, t: float) -> Any:
+    k = int(np.argmin(np.abs(times - t)))
+    assert abs(times[k] - t) < 1e-9, f"no row at t = {t}"
+    return values[k]
+
+
+# ---------------------------------------------------------------------------------------------
+# Tests
+
+
+def test_quaternions_match_rotation_chain() -> None:
+    """R = Rz(psi) Rx(phi) Ry(theta) (wheelset_mj.model's joint chain) from explicit matrices."""
+    rng = np.random.default_rng(1)
+    yaw, roll, spin = rng.uniform(-3, 3, (3, 20))
+    q = wheelset_quaternions(yaw, roll, spin)
+    for k in range(20):
+        cz, sz = math.cos(yaw[k]), math.sin(yaw[k])
+        cx, sx = math.cos(roll[k]), math.sin(roll[k])
+        cy, sy = math.cos(spin[k]), math.sin(spin[k])
+        rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
+        rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
+        ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
+        x, y, z, w = q[k]
+        from_q = np.array([
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ])
+        np.testing.assert_allclose(from_q, rz @ rx @ ry, atol=1e-12)
+
+
+def test_contact_frame_is_orthonormal_and_follows_yaw() -> None:
+    """t1 lies in the tangent plane along the yawed rolling direction; (t1, t2, n) right-handed."""
+    n = np.array([[0.0, math.sin(0.05), math.cos(0.05)], [0.0, 0.0, 1.0]])
+    yaw = np.array([0.0, 0.1])
+    t1, t2 = contact_frames(n, yaw)
+    for k in range(2):
+        assert abs(t1[k] @ n[k]) < 1e-14 and abs(t2[k] @ n[k]) < 1e-14
+        np.testing.assert_allclose(np.cross(t1[k], t2[k]), n[k], atol=1e-14)
+    np.testing.assert_allclose(t1[1], [math.cos(0.1), math.sin(0.1), 0.0], atol=1e-14)
+
+
+def test_patch_image_areas_follow_fastsim_map() -> None:
+    """All-adhesion and all-slip maps give one colour inside the ellipse; the ellipse covers
+    pi a b / (2 * 1.08 max(a, b))^2 of the canvas (within the pixel resolution)."""
+    a, b = 6e-3, 4e-3
+    ones = np.ones((20, 20))
+    adh, _ = patch_images(a, b, np.ones((20, 20), bool), ones)
+    slip, _ = patch_images(a, b, np.zeros((20, 20), bool), ones)
+    inside = np.any(adh != adh[0, 0], axis=-1)
+    expected = math.pi * a * b / (2 * 1.08 * max(a, b)) ** 2
+    assert abs(inside.mean() - expected) < 0.02
+    assert len(np.unique(adh[inside].reshape(-1, 3), axis=0)) == 1
+    assert not np.array_equal(adh[inside], slip[inside])
+
+
+def test_logged_series_equal_samples_at_several_times(tmp_path: Path) -> None:
+    """Scalars read back with RrdReader equal the samples (float64, bit for bit) at several
+    times; the wheelset transform equals the pose (float32); chunks cover every sample."""
+    path = tmp_path / "run.rrd"
+    n = 1234  # three chunks of 500 (two full, one flushed in finish)
+    sim = _fake_run(path, n, chunk_samples=500)
+    s = sim.samples
+    chunks = _read(path)
+    checks = [0, 1, 499, 500, 777, 1000, n - 1]
+    t_lat, v_lat = _series(chunks, "/series/pose/lateral", "Scalars:scalars")
+    assert t_lat.size == n
+    for k in checks:
+        assert _at(t_lat, v_lat, s.time[k]) == [s.qpos[k, Dof.LATERAL]]
+    for entity, col in (("/series/normal_force", OUT_N), ("/series/creep_force/y", OUT_TY),
+                        ("/series/creepage/spin", OUT_SPIN), ("/series/adhesion", OUT_ADHESION)):
+        tt, vv = _series(chunks, entity, "Scalars:scalars")
+        assert tt.size == n
+        for k in checks:
+            assert _at(tt, vv, s.time[k]) == list(s.wheels[k, :, col]), entity
+    tt, vv = _series(chunks, "/scene/wheelset", "Transform3D:translation")
+    for k in checks:
+        np.testing.assert_allclose(_at(tt, vv, s.time[k])[0], s.qpos[k, :3], rtol=1e-6,
+                                   atol=1e-9)
+    tt, vv = _series(chunks, "/scene/contacts/points", "Points3D:positions")
+    for k in checks:
+        np.testing.assert_allclose(np.array(_at(tt, vv, s.time[k])),
+                                   s.wheels[k, :, OUT_PX:OUT_PX + 3], atol=1e-6)
+    tt, vv = _series(chunks, "/scene/contacts/forces", "Arrows3D:vectors")
+    for k in checks:  # 1 mm per kN
+        np.testing.assert_allclose(np.array(_at(tt, vv, s.time[k])),
+                                   1e-6 * s.wheels[k, :, OUT_FX:OUT_FX + 3], rtol=1e-6)
+    tt, vv = _series(chunks, "/scene/contacts/ellipses", "Ellipsoids3D:half_sizes")
+    for k in checks:  # drawn x5
+        got = np.array(_at(tt, vv, s.time[k]))
+        np.testing.assert_allclose(got[:, :2], 5 * s.wheels[k, :, [OUT_A, OUT_B]].T, rtol=1e-6)
+
+
+def test_patch_images_at_patch_rate(tmp_path: Path) -> None:
+    """10 Hz patches over 0.5 s of 1 kHz samples: images at t = 0, 0.1, ..., 0.4 (5 per entity)."""
+    path = tmp_path / "patch.rrd"
+    _fake_run(path, 500, patch_rate=10.0)
+    chunks = _read(path)
+    for side in ("right", "left"):
+        for kind in ("adhesion", "traction"):
+            times, _ = _series(chunks, f"/patches/{side}/{kind}", "Image:buffer")
+            np.testing.assert_allclose(times, [0.0, 0.1, 0.2, 0.3, 0.4], atol=1e-9)
+
+
+def test_rollers_turn_at_omega_r(tmp_path: Path) -> None:
+    """On rollers the rotor turns at Omega_r = -V / r_r about +y: angle -V t / r_r."""
+    path = tmp_path / "rollers.rrd"
+    sim = _fake_run(path, 300, support="rollers", patch_rate=0.0)
+    rr_ = sim.params.support.roller_radius
+    assert sim.params.support.kind is SupportKind.ROLLERS
+    tt, vv = _series(_read(path), "/scene/rollers/rotor", "Transform3D:quaternion")
+    for k in (0, 100, 299):
+        t = sim.samples.time[k]
+        angle = -SPEED / rr_ * t
+        np.testing.assert_allclose(_at(tt, vv, t)[0], [0.0, math.sin(angle / 2), 0.0,
+                                                       math.cos(angle / 2)], atol=1e-6)
+
+
+def test_interrupted_run_keeps_data_up_to_interruption(tmp_path: Path) -> None:
+    """Ctrl-C at sample 740 (the loop catches it and calls finish, as Simulation.run does):
+    the file holds samples 0..739, the last one equal to the sample, and a status row."""
+    path = tmp_path / "interrupted.rrd"
+    sim = _fake_run(path, 2000, interrupt_at=740, chunk_samples=300)
+    chunks = _read(path)
+    tt, vv = _series(chunks, "/series/pose/yaw", "Scalars:scalars")
+    assert tt.size == 740
+    assert vv[-1] == [sim.samples.qpos[739, Dof.YAW]]
+    _, status = _series(chunks, "/status", "TextDocument:text")
+    assert "interrupted" in status[-1][0] if isinstance(status[-1], list) else status[-1]
+
+
+@pytest.mark.filterwarnings("ignore:RRD file has no footer")  # expected: killed before the footer
+def test_killed_process_leaves_readable_chunks(tmp_path: Path) -> None:
+    """A process killed (SIGKILL, no finish) after 1100 samples with chunks of 500 leaves a file
+    rerun reads, with the 1000 samples of the two flushed chunks."""
+    path = tmp_path / "killed.rrd"
+    here = Path(__file__).resolve().parent
+    code = textwrap.dedent(f"""
+        import os, signal, sys
+        sys.path.insert(0, {str(here)!r})
+        import test_recorder as t
+        params = t.reference_params()
+        sim = t._FakeSim(params, t._Samples(2000))
+        rec = t.Recorder({str(path)!r}, chunk_samples=500)
+        rec.start(sim)
+        for k in range(1100):
+            t._fill(sim.samples, k, k / 1000.0, params)
+            rec.sample(sim, k)
+        os.kill(os.getpid(), signal.SIGKILL)
+    """)
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, timeout=120,
+                          env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    assert proc.returncode == -signal.SIGKILL, proc.stderr.decode()[-2000:]
+    tt, vv = _series(_read(path), "/series/pose/lateral", "Scalars:scalars")
+    assert tt.size == 1000
+    np.testing.assert_allclose(tt, np.arange(1000) / 1000.0, atol=1e-9)
+
+
+def test_record_result_same_series(tmp_path: Path) -> None:
+    """record_result writes the Result's columns at the Result's times (same code path)."""
+    params = reference_params()
+    n = 700
+    s = _Samples(n)
+    for k in range(n):
+        _fill(s, k, k / 1000.0, params)
+    names = {"normal_force": OUT_N, "creep_force_x": OUT_TX, "creep_force_y": OUT_TY,
+             "spin_moment": OUT_MZ, "creepage_x": OUT_VX, "creepage_y": OUT_VY,
+             "spin_creepage": OUT_SPIN, "contact_x": OUT_PX, "contact_y": OUT_PX + 1,
+             "contact_z": OUT_PX + 2, "adhesion_fraction": OUT_ADHESION}
+    result = SimpleNamespace(
+        time=s.time, pose={"longitudinal": s.qpos[:, 0], "lateral": s.qpos[:, 1],
+                           "vertical": s.qpos[:, 2], "yaw": s.qpos[:, 3], "roll": s.qpos[:, 4]},
+        spin_rate=s.spin_rate, wheels={k: s.wheels[:, :, c] for k, c in names.items()},
+        status=SimpleNamespace(value="completed"), message="completed", steps=2 * n,
+        wall_time=1.0, dt=5e-4, speed=SPEED, creep_model="linear", kinematics="exact",
+        duration=float(s.time[-1]),
+    )
+    path = record_result(result, tmp_path / "result.rrd", params)  # type: ignore[arg-type]
+    chunks = _read(path)
+    tt, vv = _series(chunks, "/series/creep_force/x", "Scalars:scalars")
+    assert tt.size == n
+    for k in (0, 350, n - 1):
+        assert _at(tt, vv, s.time[k]) == list(s.wheels[k, :, OUT_TX])
+    # The spin angle comes from integrating a constant spin rate: theta = V t / r0.
+    tt, vv = _series(chunks, "/scene/wheelset", "Transform3D:quaternion")
+    k = n - 1
+    theta = SPEED / params.wheelset.rolling_radius * s.time[k]
+    expected = wheelset_quaternions(s.qpos[k, 3], s.qpos[k, 4], theta)
+    np.testing.assert_allclose(np.array(_at(tt, vv, s.time[k])).ravel(), expected, atol=1e-6)
+    # A Result has no force vectors: the arrows entity holds only its static style.
+    assert all(TIMELINE not in rb.schema.names for rb in chunks["/scene/contacts/forces"])
+
+
+def test_bad_arguments_are_refused(tmp_path: Path) -> None:
+    with pytest.raises(ValueError, match="chunk_samples"):
+        Recorder(tmp_path / "x.rrd", chunk_samples=0)
+    with pytest.raises(ValueError, match="patch_rate"):
+        Recorder(tmp_path / "x.rrd", patch_rate=-1.0)

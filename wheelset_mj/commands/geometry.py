@@ -1,0 +1,115 @@
+"""``wheelset-mj geometry``: contact geometry and creepages in steady rolling at the
+constrained pose (issue 3, item 4)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from wheelset_mj.commands.common import dump_json, params_from_args
+from wheelset_mj.geometry import GeometryModel, SteadyRolling, steady_rolling
+
+
+def register(sub: Any, parent: argparse.ArgumentParser) -> None:
+    """Add the ``geometry`` sub-command."""
+    p = sub.add_parser(
+        "geometry",
+        parents=[parent],
+        help="contact geometry and creepages in steady rolling at the constrained pose",
+    )
+    p.add_argument(
+        "--kinematics", choices=["paper", "exact"], default="exact",
+        help="paper closed forms (eqs 7-28, 48-49, with ERRATA) or the exact contact search",
+    )
+    p.add_argument("--lateral", type=float, default=0.0, metavar="V",
+                   help="lateral displacement v [m], + left (default 0)")
+    p.add_argument("--yaw", type=float, default=0.0, metavar="PSI",
+                   help="yaw angle psi [rad], + about z up (default 0)")
+    p.add_argument("--longitudinal", type=float, default=0.0, metavar="U",
+                   help="longitudinal displacement u [m], + forward (matters on rollers)")
+    p.add_argument("--speed", type=float, default=30.0, metavar="V",
+                   help="rolling speed V [m/s] > 0 (default 30)")
+    p.add_argument("--json", action="store_true", help="print JSON (SI units)")
+    p.set_defaults(handler=run)
+
+
+def payload(state: SteadyRolling) -> dict[str, Any]:
+    """The JSON payload (keys as issue 3, item 4)."""
+    return {
+        "kinematics": state.model.value,
+        "speed": state.speed,
+        "lateral": state.lateral,
+        "yaw": state.yaw,
+        "longitudinal": state.longitudinal,
+        "roll": state.roll,
+        "vertical": state.vertical,
+        "wheels": [
+            {
+                "side": w.side,
+                "rolling_radius": w.rolling_radius,
+                "support_rolling_radius": w.support_rolling_radius,
+                "contact_angle": w.contact_angle,
+                "lateral_position": w.lateral_position,
+                "shift": w.shift,
+                "support_shift": w.support_shift,
+                "gap": w.gap,
+                "creepage": {
+                    "longitudinal": w.creep_longitudinal,
+                    "lateral": w.creep_lateral,
+                    "spin": w.creep_spin,
+                },
+            }
+            for w in state.wheels
+        ],
+        "coefficients": {
+            "A0": state.A0, "C0": state.C0, "D0": state.D0, "lambda": state.lambda_,
+        },
+        "longitudinal_creepage_factor": state.longitudinal_creepage_factor,
+    }
+
+
+def _table(state: SteadyRolling, support: str) -> str:
+    lines = [
+        f"support {support}, kinematics {state.model.value}, V = {state.speed:g} m/s, "
+        f"v = {state.lateral:g} m, psi = {state.yaw:g} rad, u = {state.longitudinal:g} m",
+        f"roll phi = {state.roll:.6e} rad, vertical w = {state.vertical:.6e} m",
+        f"{'':24s}{'right':>16s}{'left':>16s}",
+    ]
+    rows = [
+        ("rolling radius [m]", "rolling_radius"),
+        ("support radius [m]", "support_rolling_radius"),
+        ("contact angle [rad]", "contact_angle"),
+        ("lateral position [m]", "lateral_position"),
+        ("shift xi* [m]", "shift"),
+        ("support shift xi [m]", "support_shift"),
+        ("gap [m]", "gap"),
+        ("creep long. [-]", "creep_longitudinal"),
+        ("creep lat. [-]", "creep_lateral"),
+        ("spin [1/m]", "creep_spin"),
+    ]
+    for label, attr in rows:
+        r, le = (getattr(w, attr) for w in state.wheels)
+        lines.append(f"{label:24s}{r:16.8g}{le:16.8g}")
+    lines.append(
+        f"A0 = {state.A0:.6g} 1/m, C0 = {state.C0:.6g} 1/m, D0 = {state.D0:.6g} m, "
+        f"lambda = {state.lambda_:.6g}"
+    )
+    factor = state.longitudinal_creepage_factor
+    lines.append(f"longitudinal creepage factor (vs track) = {factor:.6g}")
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Print the steady-rolling contact state (table, or JSON with ``--json``)."""
+    params = params_from_args(args)
+    state = steady_rolling(
+        params, GeometryModel(args.kinematics), lateral=args.lateral, yaw=args.yaw,
+        longitudinal=args.longitudinal, speed=args.speed,
+    )
+    if args.json:
+        out = payload(state)
+        out["support"] = params.support.kind.value
+        print(dump_json(out))
+    else:
+        print(_table(state, params.support.kind.value))
+    return 0

@@ -1,0 +1,781 @@
+"""rerun recordings of a run: the 3D scene, the time series and the contact patches.
+
+This is the only module of the project that imports rerun (pinned to 0.41; its API changes
+between versions, so every rerun call lives here). Two entry points share one code path:
+
+- ``Recorder(path, ...)``: a ``wheelset_mj.simulation.RunObserver`` that writes an .rrd file
+  while a run goes (``Simulation.run(..., observers=(Recorder("run.rrd"),))``);
+- ``record_result(result, path, params)``: the same recording from a finished ``Result``.
+
+What is logged (timeline ``sim_time``, a duration in seconds; SI units everywhere):
+
+- ``scene/...``: the 3D scene in the track frame (x forward, y left, z up; inertial, it
+  translates with the vehicle, so every coordinate stays near the origin, which matters because
+  rerun stores transforms as float32). The wheelset (two conical treads with flanges and the
+  axle, built here with numpy, logged once as static meshes; light and dark sectors on the wheel
+  faces make the spin visible) moves with one ``Transform3D`` per sample, its rotation
+  ``R = Rz(psi) Rx(phi) Ry(theta)`` as in ``wheelset_mj.model``. On track the rails are static
+  bars and the sleepers translate at -V (wrapped every sleeper spacing); on rollers the two
+  crowned rollers (radius r_r, crown R_R, axis along y at z = -r0 - r_r) turn at
+  Omega_r = -V / r_r about +y. Per wheel: the contact point, the contact force on the wheel as an
+  arrow (``force_scale``, default 1 mm per kN) and the contact ellipse (semi-axes a along the
+  rolling direction and b across it, in the tangent plane at the contact point, drawn magnified
+  ``ellipse_scale`` times, default 5).
+- ``series/...``: lateral displacement v, yaw psi and roll phi; per wheel (instance 0 the right
+  wheel, 1 the left) N, Tx, Ty, Mz, the creepages vx, vy, phi_s and the adhesion fraction.
+  They are buffered by the simulation itself (``sim.samples``) and sent with
+  ``rr.send_columns`` every ``chunk_samples`` samples (and the rest in ``finish``), each chunk
+  flushed to disk, so an interrupted or killed run leaves a readable file up to the last chunk.
+  The 3D scene goes in the same chunks.
+- ``patches/{right,left}/{adhesion,traction}``: each wheel's contact patch from FASTSIM
+  (``contact_plugin.fastsim.fastsim``, Kalker's coefficients from ``contact_plugin.kalker``) with
+  the sample's N, a, b, creepages and mu = ``params.material.friction_coefficient``, at
+  ``patch_rate`` Hz, like the paper's Figs 8-9: adhesion (blue) and slip (orange) areas, and the
+  traction magnitude |p| over mu p_max (dark blue 0 -> yellow 1). Image axes: x (rolling
+  direction) to the right, so the leading edge is on the right, y (towards the left rail) up,
+  both at the same scale (the canvas spans 1.08 max(a, b) either side of the centre). The patch
+  is computed with FASTSIM whatever creep law the run used.
+
+The per-wheel record is ``wheelset_mj.forces``' (columns ``OUT_*``); a ``Result`` holds only the
+``WHEEL_SERIES`` columns, so ``record_result`` draws no force arrows, ellipses or patches when
+the Result lacks the force vector, the normal or the semi-axes, and it recovers the spin angle
+by integrating the spin rate.
+
+``serve=True`` also hosts the recording for the web viewer, bound to 127.0.0.1 only: an
+in-process gRPC server (``rr.GrpcServerSink(bind_ip="127.0.0.1")``) and the viewer's HTTP
+server (the ``rerun`` binary with ``--serve-web --bind 127.0.0.1``; the Python
+``rr.serve_web_viewer`` binds 0.0.0.0 in 0.41 and is not used). The servers stay up after
+``finish`` until ``close()``; ``viewer_url`` is the address to open.
+"""
+
+from __future__ import annotations
+
+import math
+import socket
+import subprocess
+from collections.abc import Sequence
+from pathlib import Path
+from types import TracebackType
+from typing import TYPE_CHECKING, Any
+from urllib.parse import quote
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from contact_plugin.errors import ContactInputError
+from contact_plugin.fastsim import fastsim
+from wheelset_mj.forces import (
+    N_WHEEL_OUTPUTS,
+    OUT_A,
+    OUT_ADHESION,
+    OUT_B,
+    OUT_FX,
+    OUT_MZ,
+    OUT_N,
+    OUT_NX,
+    OUT_PX,
+    OUT_SPIN,
+    OUT_TX,
+    OUT_TY,
+    OUT_VX,
+    OUT_VY,
+)
+from wheelset_mj.model import Dof
+from wheelset_mj.params import Params, SupportKind
+
+if TYPE_CHECKING:
+    from wheelset_mj.simulation import Result, Simulation
+
+__all__ = [
+    "TIMELINE",
+    "Recorder",
+    "default_blueprint",
+    "record_result",
+    "wheelset_quaternions",
+]
+
+TIMELINE = "sim_time"  # duration timeline [s]
+SIDES = ("right", "left")  # side index 0 (y = -a0), 1 (y = +a0)
+WHEEL_COLORS = ((220, 60, 50), (40, 110, 220))  # right red, left blue
+LOCALHOST = "127.0.0.1"
+
+# Drawing sizes [m] (visual only).
+TREAD_WIDTH = 0.14
+FLANGE_HEIGHT = 0.028
+FLANGE_WIDTH = 0.025
+AXLE_RADIUS = 0.08
+RAIL_HALF = (3.0, 0.035, 0.08)  # rail bar half sizes (x, y, z)
+SLEEPER_SPACING = 0.6
+SLEEPER_HALF = (0.13, 1.25, 0.1)
+ROLLER_WIDTH = 0.14
+SHAFT_RADIUS = 0.1
+PATCH_PIXELS = 96
+PATCH_MARGIN = 1.08
+
+# The series: (entity, names per instance, source). Instances: 1 (pose) or 2 (wheels).
+POSE_SERIES = (
+    ("series/pose/lateral", "v lateral [m]", Dof.LATERAL),
+    ("series/pose/yaw", "psi yaw [rad]", Dof.YAW),
+    ("series/pose/roll", "phi roll [rad]", Dof.ROLL),
+)
+WHEEL_SERIES = (
+    ("series/normal_force", "N {} [N]", OUT_N),
+    ("series/creep_force/x", "Tx {} [N]", OUT_TX),
+    ("series/creep_force/y", "Ty {} [N]", OUT_TY),
+    ("series/spin_moment", "Mz {} [N m]", OUT_MZ),
+    ("series/creepage/x", "vx {} [-]", OUT_VX),
+    ("series/creepage/y", "vy {} [-]", OUT_VY),
+    ("series/creepage/spin", "phi_s {} [1/m]", OUT_SPIN),
+    ("series/adhesion", "adhesion fraction {} [-]", OUT_ADHESION),
+)
+SPIN_RATE_SERIES = ("series/spin_rate", "spin rate [rad/s]")
+
+# Result.wheels name -> column of the per-wheel record (must match simulation.WHEEL_SERIES).
+_RESULT_WHEEL_COLUMNS = {
+    "normal_force": OUT_N,
+    "creep_force_x": OUT_TX,
+    "creep_force_y": OUT_TY,
+    "spin_moment": OUT_MZ,
+    "creepage_x": OUT_VX,
+    "creepage_y": OUT_VY,
+    "spin_creepage": OUT_SPIN,
+    "contact_x": OUT_PX,
+    "contact_y": OUT_PX + 1,
+    "contact_z": OUT_PX + 2,
+    "adhesion_fraction": OUT_ADHESION,
+}
+
+
+# --------------------------------------------------------------------------------------------
+# Geometry helpers (pure numpy; unit-tested without rerun)
+
+
+def wheelset_quaternions(yaw: np.ndarray, roll: np.ndarray, spin: np.ndarray) -> np.ndarray:
+    """(n, 4) quaternions (x, y, z, w) of ``R = Rz(psi) Rx(phi) Ry(theta)`` (``wheelset_mj.model``).
+
+    yaw psi [rad] about z, roll phi [rad] about the yawed x, spin theta [rad] about the rolled y.
+    """
+    hz, hx, hy = 0.5 * np.asarray(yaw), 0.5 * np.asarray(roll), 0.5 * np.asarray(spin)
+    cz, sz, cx, sx, cy, sy = np.cos(hz), np.sin(hz), np.cos(hx), np.sin(hx), np.cos(hy), np.sin(hy)
+    # qz * qx = (w, x, y, z) = (cz cx, cz sx, sz sx, sz cx); then times qy = (cy, 0, sy, 0).
+    w1, x1, y1, z1 = cz * cx, cz * sx, sz * sx, sz * cx
+    w = w1 * cy - y1 * sy
+    x = x1 * cy - z1 * sy
+    y = w1 * sy + y1 * cy
+    z = z1 * cy + x1 * sy
+    return np.stack([x, y, z, w], axis=-1)
+
+
+def _frame_quaternions(t1: np.ndarray, t2: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """(m, 4) quaternions (x, y, z, w) of the rotations whose columns are (t1, t2, n), (m, 3) each
+    (orthonormal, right-handed)."""
+    m00, m10, m20 = t1[:, 0], t1[:, 1], t1[:, 2]
+    m01, m11, m21 = t2[:, 0], t2[:, 1], t2[:, 2]
+    m02, m12, m22 = n[:, 0], n[:, 1], n[:, 2]
+    w = 0.5 * np.sqrt(np.maximum(0.0, 1.0 + m00 + m11 + m22))
+    x = 0.5 * np.sqrt(np.maximum(0.0, 1.0 + m00 - m11 - m22)) * np.sign(m21 - m12 + 0.0)
+    y = 0.5 * np.sqrt(np.maximum(0.0, 1.0 - m00 + m11 - m22)) * np.sign(m02 - m20 + 0.0)
+    z = 0.5 * np.sqrt(np.maximum(0.0, 1.0 - m00 - m11 + m22)) * np.sign(m10 - m01 + 0.0)
+    q = np.stack([x, y, z, w], axis=-1)
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def contact_frames(normal: np.ndarray, yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Tangent axes at each contact: t1 the wheelset's rolling direction (cos psi, sin psi, 0)
+    projected on the tangent plane, t2 = n x t1. ``normal`` (m, 3) unit, ``yaw`` (m,) [rad]."""
+    rx, ry = np.cos(yaw), np.sin(yaw)
+    dot = rx * normal[:, 0] + ry * normal[:, 1]
+    t1 = np.stack([rx - dot * normal[:, 0], ry - dot * normal[:, 1], -dot * normal[:, 2]], -1)
+    t1 /= np.linalg.norm(t1, axis=-1, keepdims=True)
+    nx, ny, nz = normal[:, 0], normal[:, 1], normal[:, 2]
+    t2 = np.stack(
+        [ny * t1[:, 2] - nz * t1[:, 1], nz * t1[:, 0] - nx * t1[:, 2], nx * t1[:, 1] - ny * t1[:, 0]],
+        -1,
+    )
+    return t1, t2
+
+
+def _revolve(
+    ys: Sequence[float],
+    radii: Sequence[float],
+    segments: int,
+    base: tuple[int, int, int],
+    face: tuple[int, int, int],
+    z_offset: float = 0.0,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A flat-shaded solid of revolution about the y axis from a profile (y_k, rho_k).
+
+    Profile segments at constant y (the end faces) are painted in eight alternating sectors
+    (``base`` / ``face`` colours), so a turning body shows its rotation. Returns vertices,
+    triangles, normals and colours (one vertex per triangle corner).
+    """
+    theta = np.linspace(0.0, 2.0 * np.pi, segments + 1)
+    verts: list[np.ndarray] = []
+    cols: list[np.ndarray] = []
+    for k in range(len(ys) - 1):
+        y0, y1, r0, r1 = ys[k], ys[k + 1], radii[k], radii[k + 1]
+        radial = abs(y1 - y0) < 1e-12
+        for s in range(segments):
+            ta, tb = theta[s], theta[s + 1]
+            p00 = (r0 * math.sin(ta), y0, r0 * math.cos(ta) + z_offset)
+            p01 = (r0 * math.sin(tb), y0, r0 * math.cos(tb) + z_offset)
+            p10 = (r1 * math.sin(ta), y1, r1 * math.cos(ta) + z_offset)
+            p11 = (r1 * math.sin(tb), y1, r1 * math.cos(tb) + z_offset)
+            verts.append(np.array([p00, p10, p11, p00, p11, p01]))
+            sector = (s * 8) // segments
+            color = face if (radial and sector % 2 == 0) else base
+            cols.append(np.tile(color, (6, 1)))
+    v = np.concatenate(verts)
+    c = np.concatenate(cols).astype(np.uint8)
+    tri = v.reshape(-1, 3, 3)
+    nrm = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])  # static mesh, built once
+    length = np.linalg.norm(nrm, axis=-1, keepdims=True)
+    nrm = np.where(length > 0.0, nrm / np.where(length > 0.0, length, 1.0), 0.0)
+    # Point the normals away from the axis (faces: away from the body's mid-plane in y).
+    centre = tri.mean(axis=1)
+    mid_y = 0.5 * (min(ys) + max(ys))
+    outward = np.stack([centre[:, 0], centre[:, 1] - mid_y, centre[:, 2] - z_offset], -1)
+    flip = np.sign(np.sum(nrm * outward, axis=-1, keepdims=True))
+    nrm *= np.where(flip == 0.0, 1.0, flip)
+    normals = np.repeat(nrm, 3, axis=0)
+    indices = np.arange(v.shape[0], dtype=np.uint32).reshape(-1, 3)
+    return v, indices, normals, c
+
+
+def _mesh(parts: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]) -> rr.Mesh3D:
+    verts, tris, nrms, cols, offset = [], [], [], [], 0
+    for v, t, n, c in parts:
+        verts.append(v)
+        tris.append(t + offset)
+        nrms.append(n)
+        cols.append(c)
+        offset += v.shape[0]
+    return rr.Mesh3D(
+        vertex_positions=np.concatenate(verts).astype(np.float32),
+        triangle_indices=np.concatenate(tris),
+        vertex_normals=np.concatenate(nrms).astype(np.float32),
+        vertex_colors=np.concatenate(cols),
+        face_rendering="DoubleSided",
+    )
+
+
+def wheelset_mesh(params: Params, segments: int = 64) -> rr.Mesh3D:
+    """The dicone in its body frame: treads r(s) = r0 + gamma0 (a0 - s) for |y| = s within
+    ``TREAD_WIDTH`` / 2 of a0 (radius r0 at the nominal contact), a flange on the inner side, the
+    axle. Dark and light sectors on the wheel faces show the spin."""
+    ws = params.wheelset
+    r0, a0, g0 = ws.rolling_radius, ws.contact_half_distance, ws.cone_angle
+    s_out, s_in = a0 + 0.5 * TREAD_WIDTH, a0 - 0.5 * TREAD_WIDTH
+    r_out, r_in = r0 + g0 * (a0 - s_out), r0 + g0 * (a0 - s_in)
+    r_fl, s_fl = r_in + FLANGE_HEIGHT, s_in - FLANGE_WIDTH
+    tread, face = (95, 95, 105), (235, 235, 235)
+    parts = []
+    for sign in (-1.0, 1.0):
+        s_prof = [s_out, s_out, s_in, s_in, s_fl, s_fl]
+        r_prof = [0.0, r_out, r_in, r_fl, r_fl, 0.0]
+        parts.append(_revolve([sign * s for s in s_prof], r_prof, segments, tread, face))
+    parts.append(_revolve([-s_fl, -s_fl, s_fl, s_fl], [0.0, AXLE_RADIUS, AXLE_RADIUS, 0.0],
+                          segments, (150, 150, 160), (150, 150, 160)))
+    return _mesh(parts)
+
+
+def rollers_mesh(params: Params, segments: int = 96) -> rr.Mesh3D:
+    """The two crowned rollers and their shaft about the roller axis (the entity origin):
+    rolling radius r_r at y = +-a0, crown rho(s) = r_r - (R_R - sqrt(R_R^2 - s^2)) across the
+    width; yellow and grey sectors on the faces show the rotation."""
+    rr_, crown = params.support.roller_radius, params.support.profile_radius
+    a0 = params.wheelset.contact_half_distance
+    s = np.linspace(-0.5 * ROLLER_WIDTH, 0.5 * ROLLER_WIDTH, 9)
+    rho = rr_ - (crown - np.sqrt(np.maximum(0.0, crown * crown - s * s)))
+    parts = []
+    for sign in (-1.0, 1.0):
+        ys = [sign * a0 + s[0]] + [sign * a0 + v for v in s] + [sign * a0 + s[-1]]
+        radii = [0.0, *rho.tolist(), 0.0]
+        parts.append(_revolve(ys, radii, segments, (120, 125, 140), (230, 190, 50)))
+    inner = a0 - 0.5 * ROLLER_WIDTH
+    parts.append(_revolve([-inner, -inner, inner, inner], [0.0, SHAFT_RADIUS, SHAFT_RADIUS, 0.0],
+                          segments, (110, 110, 120), (110, 110, 120)))
+    return _mesh(parts)
+
+
+# --------------------------------------------------------------------------------------------
+# Contact patch images
+
+
+def _colormap(values: np.ndarray) -> np.ndarray:
+    """values in [0, 1] -> RGB uint8 (dark blue, teal, green, yellow)."""
+    anchors = np.array([[20, 30, 110], [30, 120, 160], [60, 180, 100], [250, 230, 40]], float)
+    pos = np.clip(values, 0.0, 1.0) * (len(anchors) - 1)
+    i = np.minimum(pos.astype(int), len(anchors) - 2)
+    f = (pos - i)[..., None]
+    return ((1.0 - f) * anchors[i] + f * anchors[i + 1]).astype(np.uint8)
+
+
+def patch_images(
+    semi_axis_a: float,
+    semi_axis_b: float,
+    adhesion: np.ndarray,
+    traction: np.ndarray,
+    pixels: int = PATCH_PIXELS,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Rasterise FASTSIM's strip grid onto a square image (x right, y up, same scale).
+
+    semi_axis_a, semi_axis_b  a, b [m]; adhesion (ny, nx) bool; traction (ny, nx) in [0, 1],
+    |p| / (mu p_max); strip j spans y in [-b + j dy, -b + (j+1) dy], element i of a strip runs
+    from the leading edge x = +h_j backwards (``contact_plugin.fastsim``). Returns two RGB
+    uint8 images (adhesion blue / slip orange; traction colour map), outside the ellipse dark.
+    """
+    a, b = semi_axis_a, semi_axis_b
+    ny, nx = adhesion.shape
+    half = PATCH_MARGIN * max(a, b)
+    centres = (np.arange(pixels) + 0.5) / pixels * 2.0 * half - half
+    x = centres[None, :]
+    y = -centres[:, None]  # row 0 at the top (+y)
+    inside = (x / a) ** 2 + (y / b) ** 2 <= 1.0
+    dy = 2.0 * b / ny
+    j = np.clip(((y + b) / dy).astype(int), 0, ny - 1)
+    yj = -b + (j + 0.5) * dy
+    h = a * np.sqrt(np.maximum(0.0, 1.0 - (yj / b) ** 2))
+    i = np.clip(((h - x) / np.where(h > 0.0, 2.0 * h / nx, 1.0)).astype(int), 0, nx - 1)
+    j, i = np.broadcast_arrays(j, i)
+    background = np.array([28, 28, 32], np.uint8)
+    adh = np.where(adhesion[j, i][..., None], np.array([60, 120, 230], np.uint8),
+                   np.array([240, 130, 40], np.uint8))
+    adh = np.where(inside[..., None], adh, background).astype(np.uint8)
+    trac = np.where(inside[..., None], _colormap(traction[j, i]), background).astype(np.uint8)
+    return adh, trac
+
+
+# --------------------------------------------------------------------------------------------
+# Blueprint
+
+
+def default_blueprint(params: Params, force_scale: float = 1e-6,
+                      ellipse_scale: float = 5.0) -> rrb.Blueprint:
+    """The 3D view large on the left with the four patch images under it; on the right the
+    time-series plots (pose; normal forces; creep forces; creepages; adhesion fraction)."""
+    rollers = params.support.kind is SupportKind.ROLLERS
+    target = (0.0, 0.0, -0.8 if rollers else -0.25)
+    eye = (3.2, 3.4, 1.0) if rollers else (2.4, 2.6, 0.7)
+    scene = rrb.Spatial3DView(
+        origin="scene",
+        name=(
+            f"{'rollers' if rollers else 'track'}: forces {force_scale * 1e6:g} mm/kN, "
+            f"contact ellipses x{ellipse_scale:g}"
+        ),
+        eye_controls=rrb.EyeControls3D(position=eye, look_target=target, eye_up=(0, 0, 1)),
+        background=(245, 245, 248),
+    )
+    patches = rrb.Horizontal(
+        *[
+            rrb.Spatial2DView(origin=f"patches/{side}/{kind}", name=f"{side} wheel: {label}")
+            for side in SIDES
+            for kind, label in (("adhesion", "adhesion (blue) / slip"),
+                                ("traction", "|p| / mu p_max"))
+        ]
+    )
+    plots = rrb.Vertical(
+        rrb.TimeSeriesView(origin="series/pose", name="lateral v [m], yaw psi, roll phi [rad]"),
+        rrb.TimeSeriesView(origin="series/normal_force", name="normal forces N [N]"),
+        rrb.TimeSeriesView(origin="series/creep_force", name="creep forces Tx, Ty [N]"),
+        rrb.TimeSeriesView(origin="series/creepage", name="creepages vx, vy [-], spin [1/m]"),
+        rrb.TimeSeriesView(origin="series/adhesion", name="adhesion fraction [-]"),
+    )
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(scene, patches, row_shares=[3, 1]),
+            plots,
+            column_shares=[3, 2],
+        ),
+        rrb.BlueprintPanel(state="collapsed"),
+        rrb.SelectionPanel(state="collapsed"),
+        rrb.TimePanel(state="collapsed"),
+    )
+
+
+# --------------------------------------------------------------------------------------------
+# The recorder
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind((LOCALHOST, 0))
+        return int(s.getsockname()[1])
+
+
+def _rerun_binary() -> Path:
+    import rerun_cli  # the package that ships the viewer binary with rerun-sdk
+
+    return Path(rerun_cli.__file__).parent / "rerun"
+
+
+class Recorder:
+    """Write a run to an .rrd file (a ``RunObserver``; see the module docstring).
+
+    path            the .rrd file (overwritten)
+    patch_rate      contact-patch images per simulated second [Hz], > 0 (0 disables them)
+    chunk_samples   samples per ``send_columns`` chunk, >= 1: the most an interruption can lose
+                    is what a kill -9 loses, at most one chunk; a Ctrl-C loses nothing
+    serve           also serve the web viewer on 127.0.0.1 (see ``viewer_url``; ``close()``)
+    application_id  rerun application id
+    force_scale     arrow length per newton [m/N], default 1e-6 (1 mm per kN)
+    ellipse_scale   magnification of the drawn contact ellipses [-], default 5
+    patch_grid      FASTSIM grid (nx, ny) for the patch images
+    grpc_port, web_port  ports for ``serve`` (0 = a free one)
+    """
+
+    def __init__(
+        self,
+        path: str | Path,
+        *,
+        patch_rate: float = 10.0,
+        chunk_samples: int = 500,
+        serve: bool = False,
+        application_id: str = "wheelset_mj",
+        force_scale: float = 1e-6,
+        ellipse_scale: float = 5.0,
+        patch_grid: tuple[int, int] = (32, 32),
+        grpc_port: int = 0,
+        web_port: int = 0,
+    ) -> None:
+        if not (math.isfinite(patch_rate) and patch_rate >= 0.0):
+            raise ValueError(f"patch_rate must be a finite number >= 0 [Hz], got {patch_rate!r}")
+        if int(chunk_samples) < 1:
+            raise ValueError(f"chunk_samples must be an integer >= 1, got {chunk_samples!r}")
+        if not (math.isfinite(force_scale) and force_scale > 0.0):
+            raise ValueError(f"force_scale must be > 0 [m/N], got {force_scale!r}")
+        if not (math.isfinite(ellipse_scale) and ellipse_scale > 0.0):
+            raise ValueError(f"ellipse_scale must be > 0 [-], got {ellipse_scale!r}")
+        self.path = Path(path)
+        self.patch_rate = float(patch_rate)
+        self.chunk_samples = int(chunk_samples)
+        self.serve = bool(serve)
+        self.application_id = application_id
+        self.force_scale = float(force_scale)
+        self.ellipse_scale = float(ellipse_scale)
+        self.patch_grid = (int(patch_grid[0]), int(patch_grid[1]))
+        self.grpc_port = int(grpc_port)
+        self.web_port = int(web_port)
+        self.viewer_url: str | None = None
+        self.grpc_url: str | None = None
+        self._rec: rr.RecordingStream | None = None
+        self._viewer: subprocess.Popen[bytes] | None = None
+        self._params: Params | None = None
+        self._speed = 0.0
+        self._flushed = 0
+        self._next_patch = 0.0  # index of the next patch image (time x patch_rate)
+
+    # -- RunObserver --------------------------------------------------------------------------
+
+    def start(self, sim: Simulation) -> None:
+        """Open the file and log the static scene (before the first sample)."""
+        self.open(sim.params, sim.speed, description=_describe_sim(sim))
+
+    def sample(self, sim: Simulation, index: int) -> None:
+        """Per kept sample: a patch image when due; a chunk of series every ``chunk_samples``."""
+        s = sim.samples
+        if self._patch_due(float(s.time[index])):
+            self._log_patches(float(s.time[index]), s.wheels[index])
+        if index + 1 - self._flushed >= self.chunk_samples:
+            self._send(s.time, s.qpos, s.spin_rate, s.wheels, self._flushed, index + 1)
+
+    def finish(self, sim: Simulation, result: Result) -> None:
+        """Send the samples not yet sent, log how the run ended, close (unless serving)."""
+        s = sim.samples
+        self._send(s.time, s.qpos, s.spin_rate, s.wheels, self._flushed, len(result.time))
+        self._log_status(result)
+        if not self.serve:
+            self.close()
+
+    # -- lifecycle ----------------------------------------------------------------------------
+
+    def open(self, params: Params, speed: float, description: str = "") -> None:
+        """Open the recording (file sink, and the servers if ``serve``), log static data."""
+        if self._rec is not None:
+            self.close()
+        self._params = params
+        self._speed = float(speed)
+        self._flushed = 0
+        self._next_patch = 0.0
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        rec = rr.RecordingStream(self.application_id, send_properties=True)
+        blueprint = default_blueprint(params, self.force_scale, self.ellipse_scale)
+        sinks: list[Any] = [rr.FileSink(self.path)]
+        if self.serve:
+            port = self.grpc_port or _free_port()
+            sinks.append(rr.GrpcServerSink(bind_ip=LOCALHOST, port=port))
+            self.grpc_url = f"rerun+http://{LOCALHOST}:{port}/proxy"
+        rec.set_sinks(*sinks, default_blueprint=blueprint)
+        rec.set_log_time_enabled(False)
+        self._rec = rec
+        if self.serve:
+            self._start_web_viewer()
+        self._log_static(params, speed, description)
+
+    def close(self) -> None:
+        """Flush and close the file; stop the servers and the viewer process (if any)."""
+        if self._rec is not None:
+            self._rec.flush()
+            self._rec.disconnect()
+            self._rec = None
+        if self._viewer is not None:
+            self._viewer.terminate()
+            try:
+                self._viewer.wait(timeout=5.0)
+            except subprocess.TimeoutExpired:
+                self._viewer.kill()
+                self._viewer.wait(timeout=5.0)
+            self._viewer = None
+
+    def __enter__(self) -> Recorder:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+    def _start_web_viewer(self) -> None:
+        web = self.web_port or _free_port()
+        assert self.grpc_url is not None
+        self._viewer = subprocess.Popen(
+            [str(_rerun_binary()), "--serve-web", "--bind", LOCALHOST,
+             "--web-viewer-port", str(web), self.grpc_url],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+        )
+        self.viewer_url = f"http://{LOCALHOST}:{web}/?url={quote(self.grpc_url, safe='')}"
+
+    # -- logging ------------------------------------------------------------------------------
+
+    @property
+    def recording(self) -> rr.RecordingStream:
+        if self._rec is None:
+            raise RuntimeError("the recording is not open: call start() or open() first")
+        return self._rec
+
+    def _log_static(self, params: Params, speed: float, description: str) -> None:
+        rec = self.recording
+        rec.log("scene", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        rec.log("scene/wheelset/body", wheelset_mesh(params), static=True)
+        r0 = params.wheelset.rolling_radius
+        a0 = params.wheelset.contact_half_distance
+        if params.support.kind is SupportKind.ROLLERS:
+            rr_ = params.support.roller_radius
+            rec.log("scene/rollers", rr.Transform3D(translation=[0.0, 0.0, -r0 - rr_]),
+                    static=True)
+            rec.log("scene/rollers/rotor/body", rollers_mesh(params), static=True)
+        else:
+            rail_z = -r0 - RAIL_HALF[2]
+            rec.log("scene/track/rails", rr.Boxes3D(
+                centers=[[0.0, -a0, rail_z], [0.0, a0, rail_z]],
+                half_sizes=[RAIL_HALF, RAIL_HALF], colors=[(140, 120, 100)] * 2,
+                fill_mode="solid"), static=True)
+            count = int(RAIL_HALF[0] / SLEEPER_SPACING)
+            xs = np.arange(-count, count + 2) * SLEEPER_SPACING
+            sleeper_z = -r0 - 2.0 * RAIL_HALF[2] - SLEEPER_HALF[2]
+            rec.log("scene/track/sleepers/body", rr.Boxes3D(
+                centers=[[x, 0.0, sleeper_z] for x in xs],
+                half_sizes=[SLEEPER_HALF] * len(xs), colors=[(120, 95, 70)] * len(xs),
+                fill_mode="solid"), static=True)
+        rec.log("scene/contacts/points",
+                rr.Points3D.from_fields(colors=WHEEL_COLORS, radii=[0.008, 0.008]), static=True)
+        rec.log("scene/contacts/forces",
+                rr.Arrows3D.from_fields(colors=WHEEL_COLORS, radii=[0.004, 0.004]), static=True)
+        rec.log("scene/contacts/ellipses",
+                rr.Ellipsoids3D.from_fields(colors=WHEEL_COLORS, fill_mode="solid"), static=True)
+        for entity, label, _dof in POSE_SERIES:
+            rec.log(entity, rr.SeriesLines(names=[label], widths=[1.5]), static=True)
+        for entity, label, _col in WHEEL_SERIES:
+            rec.log(entity, rr.SeriesLines(names=[label.format(s) for s in SIDES],
+                                           colors=WHEEL_COLORS, widths=[1.5, 1.5]), static=True)
+        rec.log(SPIN_RATE_SERIES[0], rr.SeriesLines(names=[SPIN_RATE_SERIES[1]]), static=True)
+        info = (
+            f"# wheelset_mj run\n\nsupport: {params.support.kind.value}, V = {speed:g} m/s, "
+            f"mu = {params.material.friction_coefficient:g}\n\n{description}\n\n"
+            f"Scene in the track frame (x forward, y left, z up). Force arrows: "
+            f"{self.force_scale * 1e6:g} mm per kN, on the wheel. Contact ellipses drawn "
+            f"x{self.ellipse_scale:g}. Right wheel red (y = -a0), left wheel blue (y = +a0).\n"
+        )
+        rec.log("info", rr.TextDocument(info, media_type="text/markdown"), static=True)
+
+    def _send(
+        self,
+        time: np.ndarray,
+        qpos: np.ndarray,
+        spin_rate: np.ndarray,
+        wheels: np.ndarray,
+        i0: int,
+        i1: int,
+    ) -> None:
+        """Send samples [i0, i1) as columns (scene transforms, contacts, series) and flush."""
+        if i1 <= i0:
+            return
+        rec = self.recording
+        assert self._params is not None
+        t = np.asarray(time[i0:i1], dtype=np.float64)
+        q = np.asarray(qpos[i0:i1])
+        w = np.asarray(wheels[i0:i1])
+        n = t.size
+        idx = [rr.TimeColumn(TIMELINE, duration=t)]
+        quat = wheelset_quaternions(q[:, Dof.YAW], q[:, Dof.ROLL], q[:, Dof.SPIN])
+        rec.send_columns("scene/wheelset", idx, rr.Transform3D.columns(
+            translation=q[:, :3], quaternion=quat))
+        self._send_support(t, idx)
+        self._send_contacts(q, w, idx, n)
+        for entity, _label, dof in POSE_SERIES:
+            rec.send_columns(entity, idx, rr.Scalars.columns(scalars=q[:, dof]))
+        for entity, _label, col in WHEEL_SERIES:
+            values = w[:, :, col]
+            if np.all(np.isnan(values)):
+                continue
+            rec.send_columns(entity, idx, rr.Scalars.columns(scalars=values))
+        rec.send_columns(SPIN_RATE_SERIES[0], idx,
+                         rr.Scalars.columns(scalars=np.asarray(spin_rate[i0:i1])))
+        rec.flush()
+        self._flushed = i1
+
+    def _send_support(self, t: np.ndarray, idx: list[Any]) -> None:
+        rec = self.recording
+        assert self._params is not None
+        if self._params.support.kind is SupportKind.ROLLERS:
+            angle = -self._speed / self._params.support.roller_radius * t  # Omega_r = -V/r_r
+            quat = np.stack([np.zeros_like(t), np.sin(0.5 * angle), np.zeros_like(t),
+                             np.cos(0.5 * angle)], -1)
+            rec.send_columns("scene/rollers/rotor", idx, rr.Transform3D.columns(quaternion=quat))
+        else:
+            shift = -np.mod(self._speed * t, SLEEPER_SPACING)  # the track moves at -V
+            trans = np.stack([shift, np.zeros_like(t), np.zeros_like(t)], -1)
+            rec.send_columns("scene/track/sleepers", idx,
+                             rr.Transform3D.columns(translation=trans))
+
+    def _send_contacts(self, q: np.ndarray, w: np.ndarray, idx: list[Any], n: int) -> None:
+        rec = self.recording
+        points = w[:, :, OUT_PX:OUT_PX + 3].reshape(-1, 3)
+        if not np.all(np.isfinite(points)):
+            return
+        lengths = np.full(n, 2)
+        rec.send_columns("scene/contacts/points", idx,
+                         rr.Points3D.columns(positions=points).partition(lengths))
+        force = w[:, :, OUT_FX:OUT_FX + 3].reshape(-1, 3)
+        if np.all(np.isfinite(force)):
+            rec.send_columns("scene/contacts/forces", idx, rr.Arrows3D.columns(
+                origins=points, vectors=force * self.force_scale).partition(lengths))
+        normal = w[:, :, OUT_NX:OUT_NX + 3].reshape(-1, 3)
+        a = w[:, :, OUT_A].reshape(-1)
+        b = w[:, :, OUT_B].reshape(-1)
+        if not (np.all(np.isfinite(normal)) and np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+            return
+        norm = np.linalg.norm(normal, axis=-1, keepdims=True)
+        normal = np.where(norm > 0.0, normal / np.where(norm > 0.0, norm, 1.0), [0.0, 0.0, 1.0])
+        t1, t2 = contact_frames(normal, np.repeat(q[:, Dof.YAW], 2))
+        quat = _frame_quaternions(t1, t2, normal)
+        s = self.ellipse_scale
+        half = np.stack([s * a, s * b, np.full_like(a, 1e-4)], -1)
+        rec.send_columns("scene/contacts/ellipses", idx, rr.Ellipsoids3D.columns(
+            centers=points + 1e-3 * normal, half_sizes=half, quaternions=quat).partition(lengths))
+
+    def _patch_due(self, t: float) -> bool:
+        """True at the first sample at or after each multiple of 1 / patch_rate (to 1e-6 of a
+        period, so that float sums of time steps do not skip or double a patch)."""
+        return self.patch_rate > 0.0 and t * self.patch_rate >= self._next_patch - 1e-6
+
+    def _log_patches(self, t: float, wheel_row: np.ndarray) -> None:
+        """FASTSIM's patch of each wheel at time ``t`` [s] from its record ``wheel_row`` (2, K)."""
+        rec = self.recording
+        assert self._params is not None
+        self._next_patch = math.floor(t * self.patch_rate + 1e-6) + 1.0
+        m = self._params.material
+        rec.set_time(TIMELINE, duration=t)
+        nx, ny = self.patch_grid
+        for j, side in enumerate(SIDES):
+            r = wheel_row[j]
+            n_force, a, b = float(r[OUT_N]), float(r[OUT_A]), float(r[OUT_B])
+            if not all(math.isfinite(v) for v in (n_force, a, b)):
+                return  # a Result without the patch record: nothing to draw
+            adh_img = trac_img = np.full((PATCH_PIXELS, PATCH_PIXELS, 3), 28, np.uint8)
+            if n_force > 0.0 and a > 0.0 and b > 0.0:
+                try:
+                    res = fastsim(a, b, n_force, m.friction_coefficient, m.youngs_modulus,
+                                  m.poisson_ratio, float(r[OUT_VX]), float(r[OUT_VY]),
+                                  float(r[OUT_SPIN]), grid=(nx, ny), full=True)
+                except ContactInputError:
+                    res = None  # e.g. a/b outside Kalker's table: leave the patch blank
+                if res is not None:
+                    assert res.px is not None and res.py is not None
+                    assert res.pressure is not None and res.adhesion is not None
+                    bound = m.friction_coefficient * float(res.pressure.max())
+                    traction = np.hypot(res.px, res.py) / (bound if bound > 0.0 else 1.0)
+                    adh_img, trac_img = patch_images(a, b, res.adhesion, traction)
+            rec.log(f"patches/{side}/adhesion", rr.Image(adh_img))
+            rec.log(f"patches/{side}/traction", rr.Image(trac_img))
+
+    def _log_status(self, result: Result) -> None:
+        rec = self.recording
+        rec.set_time(TIMELINE, duration=float(result.duration))
+        rec.log("status", rr.TextDocument(
+            f"status: {result.status.value} ({result.message}); {result.steps} steps, "
+            f"{result.duration:.6g} s simulated in {result.wall_time:.3g} s wall time"))
+        rec.flush()
+
+
+def _describe_sim(sim: Any) -> str:
+    parts = [f"dt = {getattr(sim, 'dt', float('nan')):g} s"]
+    for name in ("creep_model", "kinematics"):
+        value = getattr(sim, name, None)
+        if value is not None:
+            parts.append(f"{name} = {getattr(value, 'value', value)}")
+    return ", ".join(parts)
+
+
+def record_result(
+    result: Result,
+    path: str | Path,
+    params: Params,
+    *,
+    patch_rate: float = 10.0,
+    chunk_samples: int = 500,
+    application_id: str = "wheelset_mj",
+    force_scale: float = 1e-6,
+    ellipse_scale: float = 5.0,
+) -> Path:
+    """Write a finished ``Result`` to ``path`` with the same layout as ``Recorder``; returns it.
+
+    The spin angle theta is the trapezoidal integral of ``result.spin_rate`` from 0. Columns a
+    Result lacks (force vectors, normals, semi-axes) are NaN, so their arrows, ellipses and
+    patches are not drawn.
+    """
+    n = result.time.size
+    qpos = np.zeros((n, 6))
+    for name, dof in (("longitudinal", Dof.LONGITUDINAL), ("lateral", Dof.LATERAL),
+                      ("vertical", Dof.VERTICAL), ("yaw", Dof.YAW), ("roll", Dof.ROLL)):
+        qpos[:, dof] = result.pose[name]
+    if n > 1:
+        increments = 0.5 * (result.spin_rate[1:] + result.spin_rate[:-1]) * np.diff(result.time)
+        qpos[1:, Dof.SPIN] = np.cumsum(increments)
+    wheels = np.full((n, 2, N_WHEEL_OUTPUTS), np.nan)
+    for name, values in result.wheels.items():
+        col = _RESULT_WHEEL_COLUMNS.get(name)
+        if col is not None:
+            wheels[:, :, col] = values
+    rec = Recorder(path, patch_rate=patch_rate, chunk_samples=chunk_samples,
+                   application_id=application_id, force_scale=force_scale,
+                   ellipse_scale=ellipse_scale)
+    rec.open(params, result.speed, description=(
+        f"from a Result: creep_model = {result.creep_model}, kinematics = {result.kinematics}, "
+        f"dt = {result.dt:g} s"))
+    try:
+        if patch_rate > 0.0:
+            for k in range(n):
+                if rec._patch_due(float(result.time[k])):
+                    rec._log_patches(float(result.time[k]), wheels[k])
+        for i0 in range(0, n, rec.chunk_samples):
+            rec._send(result.time, qpos, result.spin_rate, wheels, i0,
+                      min(n, i0 + rec.chunk_samples))
+        rec._log_status(result)
+    finally:
+        rec.close()
+    return Path(path)

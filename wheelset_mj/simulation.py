@@ -1,0 +1,347 @@
+"""The backend API: ``Simulation(params, speed=...).run(duration)`` -> ``Result``.
+
+The wheelset moves in the inertial track frame (x forward, y left, z up; ARCHITECTURE.md):
+it spins at V/r0 and the support under it moves (rails translate at -V, rollers turn at
+-V/r_r about their axis). MuJoCo integrates the rigid wheelset with its primary suspension
+(joint springs, ``wheelset_mj.model``); every wheel-support force comes from
+``contact_plugin.callback``, which adds the elastic Hertz normal force, the creep forces and
+the spin moment of each wheel to ``qfrc_passive``. Those forces are explicit in every MuJoCo
+integrator, so the time step is bounded (``wheelset_mj.timestep``).
+
+A run stops early with a status that says why and keeps every sample up to then:
+``diverged`` (non-finite or runaway state), ``derailed`` (|v| beyond
+``flange.derailment_displacement``), ``interrupted`` (Ctrl-C, or ``stop()`` from a hook).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from enum import Enum
+from pathlib import Path
+from typing import Any, Protocol
+
+import mujoco
+import numpy as np
+
+from contact_plugin.callback import ContactCallback, installed
+from contact_plugin.creep import CreepModel
+from wheelset_mj.errors import ScenarioError
+from wheelset_mj.forces import (
+    OUT_ADHESION,
+    OUT_MZ,
+    OUT_N,
+    OUT_PX,
+    OUT_SPIN,
+    OUT_TX,
+    OUT_TY,
+    OUT_VX,
+    OUT_VY,
+    ContactSetup,
+    GeometryModel,
+    build_contact_setup,
+)
+from wheelset_mj.model import Dof, build_model, roller_quaternion
+from wheelset_mj.params import Params
+from wheelset_mj.timestep import stable_time_step
+
+RUNAWAY_VELOCITY = 1.0e3  # [m/s or rad/s] beyond this in any pose rate the run has diverged
+
+
+class RunStatus(Enum):
+    """How a run ended."""
+
+    COMPLETED = "completed"
+    DIVERGED = "diverged"
+    DERAILED = "derailed"
+    INTERRUPTED = "interrupted"
+
+
+WHEEL_SERIES = (
+    ("normal_force", OUT_N),  # N [N], on the wheel along the contact normal
+    ("creep_force_x", OUT_TX),  # Tx [N], on the wheel, contact-frame longitudinal
+    ("creep_force_y", OUT_TY),  # Ty [N], on the wheel, contact-frame lateral
+    ("spin_moment", OUT_MZ),  # Mz [N m], on the wheel about the contact normal
+    ("creepage_x", OUT_VX),  # vx [-]
+    ("creepage_y", OUT_VY),  # vy [-]
+    ("spin_creepage", OUT_SPIN),  # phi_s [1/m]
+    ("contact_x", OUT_PX),  # contact point [m], track frame
+    ("contact_y", OUT_PX + 1),
+    ("contact_z", OUT_PX + 2),
+    ("adhesion_fraction", OUT_ADHESION),  # [-], area fraction in adhesion (1 for linear law)
+)
+POSE_SERIES = (
+    ("longitudinal", Dof.LONGITUDINAL),  # u [m]
+    ("lateral", Dof.LATERAL),  # v [m]
+    ("vertical", Dof.VERTICAL),  # w [m]
+    ("roll", Dof.ROLL),  # phi [rad]
+    ("yaw", Dof.YAW),  # psi [rad]
+)
+
+
+@dataclass
+class Result:
+    """Time series of one run (numpy arrays, SI units; per-wheel arrays are (n, 2), column 0 the
+    right wheel, column 1 the left) and how it ended."""
+
+    time: np.ndarray  # [s]
+    pose: dict[str, np.ndarray]  # longitudinal, lateral, vertical, roll, yaw
+    spin_rate: np.ndarray  # wheelset angular velocity about its axle [rad/s]
+    wheels: dict[str, np.ndarray]  # see WHEEL_SERIES
+    status: RunStatus
+    message: str
+    steps: int
+    wall_time: float  # [s]
+    dt: float  # [s]
+    speed: float  # V [m/s]
+    support: str
+    creep_model: str
+    kinematics: str
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def lateral(self) -> np.ndarray:
+        """v [m]."""
+        return self.pose["lateral"]
+
+    @property
+    def yaw(self) -> np.ndarray:
+        """psi [rad]."""
+        return self.pose["yaw"]
+
+    @property
+    def duration(self) -> float:
+        """Simulated time actually covered [s]."""
+        return float(self.time[-1]) if self.time.size else 0.0
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """Every series as a flat column (per-wheel series get ``_right`` / ``_left``)."""
+        cols: dict[str, np.ndarray] = {"time": self.time}
+        cols.update(self.pose)
+        cols["spin_rate"] = self.spin_rate
+        for name, values in self.wheels.items():
+            cols[f"{name}_right"] = values[:, 0]
+            cols[f"{name}_left"] = values[:, 1]
+        return cols
+
+    def to_csv(self, path: str | Path) -> Path:
+        """Write every column (SI units, see ``Result``) with a header row; returns the path."""
+        path = Path(path)
+        cols = self.columns()
+        data = np.column_stack(list(cols.values())) if self.time.size else np.empty((0, len(cols)))
+        np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.10g")
+        return path
+
+
+class RunObserver(Protocol):
+    """Watches a run: ``start`` before the first sample, ``sample`` after every kept sample
+    (index 0 is the initial state; read ``sim.samples``), ``finish`` once with the Result, on
+    every exit (completed, diverged, derailed, interrupted), so it can flush and close."""
+
+    def start(self, sim: Simulation) -> None: ...
+
+    def sample(self, sim: Simulation, index: int) -> None: ...
+
+    def finish(self, sim: Simulation, result: Result) -> None: ...
+
+
+class Simulation:
+    """A wheelset on ``params.support.kind`` at speed ``speed`` [m/s].
+
+    ``creep_model``: "linear" (Kalker), "fastsim" or "saturated"; ``kinematics``: "exact"
+    (exact contact search and creepages) or "paper" (the paper's closed forms); ``dt``: the
+    time step [s], default a safe fraction of the stable limit, refused above that limit;
+    ``flange``: flange contact on or off; ``fastsim_grid``: FASTSIM elements (x, y).
+    """
+
+    def __init__(
+        self,
+        params: Params,
+        speed: float,
+        creep_model: str | CreepModel = "linear",
+        kinematics: str | GeometryModel = "exact",
+        dt: float | None = None,
+        flange: bool = True,
+        fastsim_grid: tuple[int, int] = (20, 20),
+        compiled: bool = True,
+    ) -> None:
+        if not (isinstance(speed, int | float) and math.isfinite(speed) and speed > 0.0):
+            raise ScenarioError(f"speed must be a finite number > 0 [m/s], got {speed!r}")
+        self.params = params
+        self.speed = float(speed)
+        self.creep_model = _enum(CreepModel, creep_model, "creep_model")
+        self.kinematics = _enum(GeometryModel, kinematics, "kinematics")
+        self.step_limit = stable_time_step(params, self.speed, flange=flange)
+        if dt is None:
+            self.dt = self.step_limit.default
+        else:
+            self.dt = self.step_limit.check(float(dt))
+        self.setup: ContactSetup = build_contact_setup(
+            params, self.speed, self.creep_model, self.kinematics, flange, fastsim_grid
+        )
+        self.built = build_model(params, self.dt)
+        self.model = self.built.model
+        self.data = mujoco.MjData(self.model)
+        self.callback = ContactCallback(self.setup, compiled=compiled)
+        self._stop_requested = False
+        self.samples = SampleBuffers(1)
+        self.reset()
+
+    def reset(self, initial_lateral: float = 0.0, initial_yaw: float = 0.0) -> None:
+        """Centred rolling at V, sunk by the static Hertz approach, with (v0, psi0) applied."""
+        d = self.data
+        mujoco.mj_resetData(self.model, d)
+        d.qpos[Dof.VERTICAL] = self.setup.static_vertical
+        d.qpos[Dof.LATERAL] = initial_lateral
+        d.qpos[Dof.YAW] = initial_yaw
+        d.qvel[Dof.SPIN] = self.speed / self.params.wheelset.rolling_radius
+        d.xfrc_applied[self.built.wheelset_body, 2] = -self.params.load.extra_axle_load
+        self.callback.reset()
+        mujoco.mj_forward(self.model, d)
+
+    def stop(self) -> None:
+        """Ask a running ``run`` to stop after the current sample (status "interrupted")."""
+        self._stop_requested = True
+
+    def run(
+        self,
+        duration: float,
+        initial_lateral: float = 0.0,
+        initial_yaw: float = 0.0,
+        sample_rate: float = 1000.0,
+        observers: tuple[RunObserver, ...] = (),
+        progress: Callable[[float], None] | None = None,
+    ) -> Result:
+        """Simulate ``duration`` [s] from centred rolling plus (v0 [m], psi0 [rad]).
+
+        Samples are kept at ``sample_rate`` [Hz] (rounded to whole steps). ``observers`` see
+        every sample (``RunObserver``); ``progress(fraction)`` is called about 100 times.
+        """
+        if not (math.isfinite(duration) and duration > 0.0):
+            raise ScenarioError(f"duration must be a finite number > 0 [s], got {duration!r}")
+        for name, value in (("initial_lateral", initial_lateral), ("initial_yaw", initial_yaw)):
+            if not math.isfinite(value):
+                raise ScenarioError(f"{name} must be finite, got {value!r}")
+        if not (math.isfinite(sample_rate) and sample_rate > 0.0):
+            raise ScenarioError(f"sample_rate must be > 0 [Hz], got {sample_rate!r}")
+        self.reset(initial_lateral, initial_yaw)
+        self._stop_requested = False
+        m, d = self.model, self.data
+        n_steps = max(1, round(duration / self.dt))
+        stride = max(1, round(1.0 / (sample_rate * self.dt)))
+        n_samples = n_steps // stride + 1
+        self.samples = SampleBuffers(n_samples)
+        self._record(0)
+        for observer in observers:
+            observer.start(self)
+            observer.sample(self, 0)
+        status, message, steps, kept = RunStatus.COMPLETED, "completed", 0, 1
+        progress_every = max(1, (n_samples - 1) // 100)
+        derail = self.params.flange.derailment_displacement
+        start = time.perf_counter()
+        try:
+            with installed(self.callback):
+                for index in range(1, n_samples):
+                    mujoco.mj_step(m, d, stride)
+                    steps += stride
+                    self._record(index)
+                    kept = index + 1
+                    for observer in observers:
+                        observer.sample(self, index)
+                    verdict = self._check_state(derail)
+                    if verdict is not None:
+                        status, message = verdict
+                        break
+                    if self._stop_requested:
+                        status, message = RunStatus.INTERRUPTED, "stopped on request"
+                        break
+                    if progress is not None and index % progress_every == 0:
+                        progress(index / (n_samples - 1))
+        except KeyboardInterrupt:
+            status, message = RunStatus.INTERRUPTED, "interrupted (Ctrl-C)"
+        wall = time.perf_counter() - start
+        result = self._result(kept, status, message, steps, wall)
+        for observer in observers:
+            observer.finish(self, result)
+        return result
+
+    def _record(self, index: int) -> None:
+        d = self.data
+        self.callback.evaluate(d)
+        b = self.samples
+        b.time[index] = d.time
+        b.qpos[index] = d.qpos[:6]
+        b.spin_rate[index] = d.qvel[Dof.SPIN]
+        b.wheels[index] = self.callback.wheel_outputs
+        if self.built.roller_mocap >= 0:
+            angle = -self.speed / self.params.support.roller_radius * d.time
+            d.mocap_quat[self.built.roller_mocap] = roller_quaternion(angle)
+
+    def _check_state(self, derail: float) -> tuple[RunStatus, str] | None:
+        d = self.data
+        if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
+            return RunStatus.DIVERGED, f"state became non-finite at t = {d.time:.6g} s"
+        pose_rates = np.abs(d.qvel[: Dof.SPIN])
+        if float(pose_rates.max()) > RUNAWAY_VELOCITY:
+            return (
+                RunStatus.DIVERGED,
+                f"pose rate exceeded {RUNAWAY_VELOCITY:g} at t = {d.time:.6g} s",
+            )
+        lateral = float(d.qpos[Dof.LATERAL])
+        if abs(lateral) > derail:
+            return (
+                RunStatus.DERAILED,
+                f"|lateral| = {abs(lateral):.4g} m exceeded flange.derailment_displacement = "
+                f"{derail:g} m at t = {d.time:.6g} s",
+            )
+        return None
+
+    def _result(
+        self, kept: int, status: RunStatus, message: str, steps: int, wall: float
+    ) -> Result:
+        b = self.samples
+        pose = {name: b.qpos[:kept, dof].copy() for name, dof in POSE_SERIES}
+        wheels = {name: b.wheels[:kept, :, col].copy() for name, col in WHEEL_SERIES}
+        return Result(
+            time=b.time[:kept].copy(),
+            pose=pose,
+            spin_rate=b.spin_rate[:kept].copy(),
+            wheels=wheels,
+            status=status,
+            message=message,
+            steps=steps,
+            wall_time=wall,
+            dt=self.dt,
+            speed=self.speed,
+            support=self.params.support.kind.value,
+            creep_model=self.creep_model.value,
+            kinematics=self.kinematics.value,
+        )
+
+
+class SampleBuffers:
+    """The samples of the current run, preallocated; rows up to the last kept index are valid.
+
+    ``time`` (n,) [s]; ``qpos`` (n, 6) in ``Dof`` order; ``spin_rate`` (n,) [rad/s];
+    ``wheels`` (n, 2, N_WHEEL_OUTPUTS), the per-wheel record of ``wheelset_mj.forces``.
+    """
+
+    def __init__(self, n: int) -> None:
+        from wheelset_mj.forces import N_WHEEL_OUTPUTS
+
+        self.time = np.zeros(n)
+        self.qpos = np.zeros((n, 6))
+        self.spin_rate = np.zeros(n)
+        self.wheels = np.zeros((n, 2, N_WHEEL_OUTPUTS))
+
+
+def _enum(cls: Any, value: Any, name: str) -> Any:
+    if isinstance(value, cls):
+        return value
+    try:
+        return cls(value)
+    except ValueError:
+        valid = ", ".join(m.value for m in cls)
+        raise ScenarioError(f"{name} = {value!r} is not one of: {valid}") from None

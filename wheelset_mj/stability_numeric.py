@@ -1,0 +1,285 @@
+"""Numerical linearisation of the nonlinear contact force model about centred running.
+
+A small, readable composition (no closed-form creepages, no closed-form generalised forces):
+for a constrained pose (v, psi) and rates (v', psi') at speed V,
+
+1. contact geometry per wheel (``ContactProvider``): the wheel's contact point relative to the
+   wheelset centre, the contact normal and the support's material point, all world (track frame);
+2. the wheelset twist in the track frame: centre velocity ``(0, v', w')``, angular velocity
+   ``Omega e_axle + phi' e_x' + psi' e_z`` with ``Omega = V / r0``;
+3. creepages from the two material points' velocities (eqs 46-47; normal n from the support
+   into the wheel, t_x the wheel's rolling direction ``e_axle x n`` (``ContactFrame.WHEELSET``,
+   the paper's) or world x projected on the tangent plane (``TRACK``, as in
+   ``wheelset_mj.kinematics``), t_y = n x t_x); the support's velocity field from
+   ``wheelset_mj.support``;
+4. Kalker's linear law (``contact_plugin.kalker.linear_creep_forces``), one coefficient set for
+   both wheels (the paper's assumption: the ellipses' difference is neglected);
+5. generalised forces by virtual power: ``Q_k = sum_j F_j . dv_Pj/dq'_k + Mz_j n_j . dw/dq'_k``;
+   the normal load P = m g + extra_axle_load: lateral ``-P dw/dv``, yaw the moment of the static
+   normal forces P/2 along the contact normals at the contact points (an independent route to
+   the closed form's D0_eff); gyroscopic ``-dw/dq'_k . (I_t w' + w x I_t w)`` at q'' = 0;
+   the primary suspension is linear and added as in the closed form.
+
+Central differences of Q give K = -dQ/dq and D(V) = -dQ/dq', split by origin into the creep part
+(D_creep V is the closed form's C) and the gyroscopic part (D_gyro / V is G).
+
+Providers: ``PaperContacts`` uses the paper's closed-form contact locations (eqs 7, 10, 11, 24
+(ERRATA), 25) with the support point at the paper's roller radius ``r_r + r0 - r_j`` (eq A3.24)
+for ``Kinematics.PAPER`` or at the true contact point (consistent with the roll) for
+``Kinematics.EXACT``. Frames: project frame (x forward, y left, z up), see
+``stability_closed_form``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from contact_plugin.kalker import CreepCoefficients, linear_creep_forces_nb
+from wheelset_mj.params import Params
+from wheelset_mj.stability_closed_form import ContactFrame, Kinematics, LinearModel
+from wheelset_mj.support import Support, support_from_params
+
+__all__ = [
+    "ContactPose",
+    "ContactProvider",
+    "PaperContacts",
+    "generalized_forces",
+    "numerical_model",
+]
+
+Vec = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class ContactPose:
+    """The constrained pose and its contacts (world = track frame, SI).
+
+    ``roll`` phi [rad] and ``height`` w [m] on the constraint manifold; ``roll_rate_per_lateral``
+    d phi / d v [1/m] and ``height_gradient`` (dw/dv [-], dw/dpsi [m/rad]) for the twist;
+    per wheel (right, left): ``wheel_points`` contact point relative to the centre [m],
+    ``normals`` unit normal from support into wheel, ``support_points`` the support's material
+    point (absolute position) whose velocity the creepage uses [m].
+    """
+
+    roll: float
+    height: float
+    roll_rate_per_lateral: float
+    height_gradient: tuple[float, float]
+    rotation: Vec  # world <- body, 3x3
+    wheel_points: tuple[Vec, Vec]
+    normals: tuple[Vec, Vec]
+    support_points: tuple[Vec, Vec]
+
+
+class ContactProvider(Protocol):
+    """Contact geometry on the constraint manifold for a pose (v [m], psi [rad])."""
+
+    def pose(self, lateral: float, yaw: float) -> ContactPose:  # pragma: no cover - protocol
+        ...
+
+
+def _rotation(roll: float, yaw: float) -> Vec:
+    """R = Rz(psi) Rx(phi) (world <- body): roll about x first, then yaw about z (paper A1.1)."""
+    cp, sp = math.cos(roll), math.sin(roll)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]])
+    return rz @ rx
+
+
+def _cross(a: Vec, b: Vec) -> Vec:
+    return np.array(
+        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    )
+
+
+class PaperContacts:
+    """Contacts from the paper's closed forms (``wheelset_mj.geometry_paper``), ERRATA applied.
+
+    Body-frame wheel point ``(xi*_j, sigma a_j, -r_j)`` (eqs 10, 11, 24); cone normal at that
+    point, ``cos(gamma0) (-sin th, 0, cos th) - sigma sin(gamma0) e_y``, ``th = xi*_j / r_j``;
+    roll ``A0 v`` and height ``C0 v^2/2 - D0_eff psi^2/2`` (eqs 7-8, D0_eff derived in
+    ``stability_closed_form``). Support point: the wheel point for ``EXACT``; for ``PAPER`` the
+    same x, y at the height ``-r0 - (r_j - r0)`` (eq A3.24: the roller radius at the contact is
+    ``r_r + r0 - r_j``).
+    """
+
+    def __init__(self, params: Params, kinematics: Kinematics) -> None:
+        from wheelset_mj.geometry_paper import paper_coefficients
+
+        self._params = params
+        self._kin = kinematics
+        self._pc = paper_coefficients(params)
+        ws = params.wheelset
+        kappa = params.support_curvature
+        self._d0_eff = (
+            self._pc.b0 * (ws.cone_angle + ws.contact_half_distance * kappa)
+            / (1.0 + ws.rolling_radius * kappa)
+        )
+
+    def pose(self, lateral: float, yaw: float) -> ContactPose:
+        """The paper's constrained pose at (v, psi), u = 0."""
+        from wheelset_mj.geometry_paper import paper_wheel_contact
+
+        ws = self._params.wheelset
+        r0, g0 = ws.rolling_radius, ws.cone_angle
+        pc = self._pc
+        roll = pc.A0 * lateral
+        height = 0.5 * pc.C0 * lateral**2 - 0.5 * self._d0_eff * yaw**2
+        rot = _rotation(roll, yaw)
+        centre = np.array([0.0, lateral, height])
+        points, normals, support_points = [], [], []
+        for side in (0, 1):
+            sg = -1.0 if side == 0 else 1.0
+            c = paper_wheel_contact(self._params, side, lateral, yaw)
+            th = c.shift / c.rolling_radius
+            p_body = np.array([c.shift, sg * c.lateral_position, -c.rolling_radius])
+            n_body = np.array(
+                [-math.cos(g0) * math.sin(th), -sg * math.sin(g0), math.cos(g0) * math.cos(th)]
+            )
+            p = rot @ p_body
+            n = rot @ n_body
+            q = centre + p
+            if self._kin is Kinematics.PAPER:
+                q = np.array([q[0], q[1], -r0 - (c.rolling_radius - r0)])
+            points.append(p)
+            normals.append(n / np.linalg.norm(n))
+            support_points.append(q)
+        return ContactPose(
+            roll=roll,
+            height=height,
+            roll_rate_per_lateral=pc.A0,
+            height_gradient=(pc.C0 * lateral, -self._d0_eff * yaw),
+            rotation=rot,
+            wheel_points=(points[0], points[1]),
+            normals=(normals[0], normals[1]),
+            support_points=(support_points[0], support_points[1]),
+        )
+
+
+@dataclass(frozen=True)
+class GeneralizedForces:
+    """Generalised forces on (v, psi) [N, N m] split by origin."""
+
+    creep: Vec
+    normal_load: Vec
+    gyroscopic: Vec
+
+
+def generalized_forces(
+    params: Params,
+    provider: ContactProvider,
+    creep: CreepCoefficients,
+    state: Vec,
+    speed: float,
+    support: Support | None = None,
+    contact_frame: ContactFrame = ContactFrame.WHEELSET,
+) -> GeneralizedForces:
+    """Q on (v, psi) at ``state`` = (v [m], psi [rad], v' [m/s], psi' [rad/s]), speed V [m/s].
+
+    Suspension excluded (linear, added by ``numerical_model``). See the module docstring.
+    """
+    sup = support_from_params(params) if support is None else support
+    ws = params.wheelset
+    r0 = ws.rolling_radius
+    v, psi, vdot, psidot = (float(x) for x in state)
+    pose = provider.pose(v, psi)
+    rot = pose.rotation
+    e_axle = rot[:, 1]
+    e_roll = np.array([math.cos(psi), math.sin(psi), 0.0])  # Rz(psi) e_x
+    e_z = np.array([0.0, 0.0, 1.0])
+    omega_spin = speed / r0
+    phidot = pose.roll_rate_per_lateral * vdot
+    omega = omega_spin * e_axle + phidot * e_roll + psidot * e_z
+    dw_dv, dw_dpsi = pose.height_gradient
+    v_centre = np.array([0.0, vdot, dw_dv * vdot + dw_dpsi * psidot])
+    # partial derivatives of the twist with respect to (v', psi')
+    d_omega = (pose.roll_rate_per_lateral * e_roll, e_z)
+    d_vc = (np.array([0.0, 1.0, dw_dv]), np.array([0.0, 0.0, dw_dpsi]))
+    omega_support = np.array([0.0, sup.angular_velocity_y(speed), 0.0])
+    z0 = -r0
+
+    q_creep = np.zeros(2)
+    q_normal = np.zeros(2)
+    half_load = 0.5 * params.axle_load
+    for j in (0, 1):
+        p = pose.wheel_points[j]
+        n = pose.normals[j]
+        qpt = pose.support_points[j]
+        v_wheel = v_centre + _cross(omega, p)
+        sx, sz = sup.surface_velocity(float(qpt[0]), float(qpt[2] - z0), speed)
+        dv = v_wheel - np.array([sx, 0.0, sz])
+        if contact_frame is ContactFrame.WHEELSET:
+            tx = _cross(e_axle, n)  # the wheel's rolling direction (paper A1.2-A1.4)
+        else:
+            tx = np.array([1.0, 0.0, 0.0]) - n[0] * n  # world x projected (kinematics.py)
+        tx /= np.linalg.norm(tx)
+        ty = _cross(n, tx)
+        nu_x = float(dv @ tx) / speed
+        nu_y = float(dv @ ty) / speed
+        spin = float((omega - omega_support) @ n) / speed
+        fx, fy, mz = linear_creep_forces_nb(
+            creep.f11, creep.f22, creep.f23, creep.f33, nu_x, nu_y, spin
+        )
+        force = fx * tx + fy * ty
+        for k in (0, 1):
+            dvp = d_vc[k] + _cross(d_omega[k], p)
+            q_creep[k] += float(force @ dvp) + mz * float(n @ d_omega[k])
+        # static normal force P/2 along n at the contact: its yaw moment (see docstring)
+        q_normal[1] += half_load * (p[0] * n[1] - p[1] * n[0])
+    q_normal[0] = -params.axle_load * dw_dv
+
+    inertia_body = np.diag([ws.roll_yaw_inertia, ws.spin_inertia, ws.roll_yaw_inertia])
+    inertia = rot @ inertia_body @ rot.T
+    omega_dot = omega_spin * _cross(omega, e_axle) + phidot * psidot * _cross(e_z, e_roll)
+    torque = inertia @ omega_dot + _cross(omega, inertia @ omega)
+    q_gyro = np.array([-float(d_omega[0] @ torque), -float(d_omega[1] @ torque)])
+    return GeneralizedForces(creep=q_creep, normal_load=q_normal, gyroscopic=q_gyro)
+
+
+def numerical_model(
+    params: Params,
+    kinematics: Kinematics | str,
+    creep: CreepCoefficients,
+    speed: float = 30.0,
+    provider: ContactProvider | None = None,
+    step: float = 1e-6,
+    label: str = "",
+    contact_frame: ContactFrame = ContactFrame.WHEELSET,
+) -> LinearModel:
+    """Linearise ``generalized_forces`` about centred running at ``speed`` V [m/s].
+
+    Central differences with ``step`` [m, rad] on (v, psi) and ``step * V`` [m/s, rad/s] on the
+    rates. Returns a ``LinearModel`` with C = V * (creep damping at V), G = (gyroscopic damping at
+    V) / V, K from the creep and normal-load forces plus the suspension, and the mass matrix
+    ``A^T M A`` at the centred pose. ``provider`` defaults to ``PaperContacts``.
+    """
+    kin = kinematics if isinstance(kinematics, Kinematics) else Kinematics(str(kinematics))
+    prov = PaperContacts(params, kin) if provider is None else provider
+    sup = support_from_params(params)
+    ws, sus = params.wheelset, params.suspension
+    jac = {"creep": np.zeros((2, 4)), "normal_load": np.zeros((2, 4)), "gyroscopic": np.zeros((2, 4))}
+    for i in range(4):
+        h = step if i < 2 else step * speed
+        plus = np.zeros(4)
+        plus[i] = h
+        fp = generalized_forces(params, prov, creep, plus, speed, sup, contact_frame)
+        fm = generalized_forces(params, prov, creep, -plus, speed, sup, contact_frame)
+        for name in jac:
+            jac[name][:, i] = (getattr(fp, name) - getattr(fm, name)) / (2.0 * h)
+    stiffness = -(jac["creep"][:, :2] + jac["normal_load"][:, :2] + jac["gyroscopic"][:, :2])
+    stiffness += np.diag([sus.lateral_stiffness, sus.yaw_stiffness])
+    creep_damping = -jac["creep"][:, 2:] * speed
+    gyroscopic = -jac["gyroscopic"][:, 2:] / speed
+    # normal-load forces depend on rates only through second-order terms; fold any residue in C
+    creep_damping += -jac["normal_load"][:, 2:] * speed
+    pose0 = prov.pose(0.0, 0.0)
+    a0 = pose0.roll_rate_per_lateral
+    mass = np.diag([ws.mass + ws.roll_yaw_inertia * a0**2, ws.roll_yaw_inertia])
+    suspension_damping = np.diag([sus.lateral_damping, sus.yaw_damping])
+    return LinearModel(mass, creep_damping, gyroscopic, suspension_damping, stiffness, label)
