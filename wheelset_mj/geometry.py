@@ -141,9 +141,7 @@ def pack_geometry(params: Params) -> np.ndarray:
 def rotation_from_angles(roll: float, yaw: float) -> np.ndarray:
     """``Rz(psi) Rx(phi)`` (world <- body): roll phi [rad] about x, then yaw psi [rad] about z."""
     cr, sr, cy, sy = math.cos(roll), math.sin(roll), math.cos(yaw), math.sin(yaw)
-    return np.array(
-        [[cy, -sy * cr, sy * sr], [sy, cy * cr, -cy * sr], [0.0, sr, cr]], dtype=float
-    )
+    return np.array([[cy, -sy * cr, sy * sr], [sy, cy * cr, -cy * sr], [0.0, sr, cr]], dtype=float)
 
 
 def angles_from_rotation(rot: np.ndarray) -> tuple[float, float]:
@@ -200,8 +198,11 @@ def paper_contact_kernel(centre, rot, linvel, angvel, side, gp, speed, out):  # 
     py = centre[1] + f[3] * bx + f[4] * by + f[5] * bz
     pz = centre[2] + f[6] * bx + f[7] * by + f[8] * bz
     gap = gp[G_COS] * (
-        -sg * g0 * (v + r0 * phi) + w + sg * a0 * phi
-        - 0.5 * gp[G_C0] * v * v + 0.5 * gp[G_D0] * psi * psi
+        -sg * g0 * (v + r0 * phi)
+        + w
+        + sg * a0 * phi
+        - 0.5 * gp[G_C0] * v * v
+        + 0.5 * gp[G_D0] * psi * psi
     )
     txx = 1.0 - nx * nx
     txy = -nx * ny
@@ -294,9 +295,16 @@ def wheel_contact_reference(
     if model == MODEL_EXACT:
         out = exact_search_reference(centre, rot, side, gp, warm)
         vx, vy, spin = creepage_reference(
-            centre, linvel, angvel, out[OUT_P : OUT_P + 3], out[OUT_Q : OUT_Q + 3],
-            out[OUT_N : OUT_N + 3], out[OUT_TX : OUT_TX + 3], float(gp[G_KAPPA]),
-            float(gp[G_R0]), speed,
+            centre,
+            linvel,
+            angvel,
+            out[OUT_P : OUT_P + 3],
+            out[OUT_Q : OUT_Q + 3],
+            out[OUT_N : OUT_N + 3],
+            out[OUT_TX : OUT_TX + 3],
+            float(gp[G_KAPPA]),
+            float(gp[G_R0]),
+            speed,
         )
         out[OUT_VX], out[OUT_VY], out[OUT_SPIN] = vx, vy, spin
         return out
@@ -342,7 +350,9 @@ def wheel_contact_reference(
     psi_dot, _phi_dot, theta_dot = np.linalg.solve(basis, angvel)
     chi_dot = speed / r0 - theta_dot
     out[OUT_VX] = (
-        (r0 - r_j) * (1.0 / r0 + kappa) + linvel[0] / speed + r_j * chi_dot / speed
+        (r0 - r_j) * (1.0 / r0 + kappa)
+        + linvel[0] / speed
+        + r_j * chi_dot / speed
         - sg * a_j * psi_dot / speed
     )
     out[OUT_VY] = -psi + (1.0 + gp[G_A0C] * (r_j + g0 * a_j)) * linvel[1] / speed
@@ -389,7 +399,10 @@ def pose_contacts(
 
 
 def constrained_pose(
-    gp: np.ndarray, lateral: float, yaw: float, longitudinal: float = 0.0,
+    gp: np.ndarray,
+    lateral: float,
+    yaw: float,
+    longitudinal: float = 0.0,
     model: int = MODEL_EXACT,
 ) -> tuple[float, float]:
     """(w [m], phi [rad]) with both gaps zero: the rigid-contact constraint manifold.
@@ -451,7 +464,10 @@ class EffectiveCoefficients:
 
 
 def effective_coefficients(
-    gp: np.ndarray, model: int = MODEL_EXACT, step_v: float = 1e-3, step_psi: float = 1e-3,
+    gp: np.ndarray,
+    model: int = MODEL_EXACT,
+    step_v: float = 1e-3,
+    step_psi: float = 1e-3,
     step_u: float = 1e-3,
 ) -> EffectiveCoefficients:
     """Central differences on the constraint manifold at the centred pose.
@@ -459,6 +475,7 @@ def effective_coefficients(
     Steps ``step_v`` [m], ``step_psi`` [rad], ``step_u`` [m]: truncation error O(step^2 / l^2)
     with l ~ R_R, a0 (about 1e-5 relative at 1 mm), rounding ~ 1e-16 m / step^2 (negligible).
     """
+
     def pose(v: float = 0.0, psi: float = 0.0, u: float = 0.0) -> tuple[float, float]:
         return constrained_pose(gp, v, psi, u, model)
 
@@ -544,8 +561,12 @@ class SteadyRolling:
 
 
 def steady_rolling(
-    params: Params, model: GeometryModel, lateral: float = 0.0, yaw: float = 0.0,
-    longitudinal: float = 0.0, speed: float = 30.0,
+    params: Params,
+    model: GeometryModel,
+    lateral: float = 0.0,
+    yaw: float = 0.0,
+    longitudinal: float = 0.0,
+    speed: float = 30.0,
 ) -> SteadyRolling:
     """The wheelset rolling steadily at ``speed`` V [m/s] in its constrained pose.
 

@@ -95,7 +95,11 @@ def side_sign(side: int) -> float:
 
 
 def paper_wheel_contact(
-    params: Params, side: int, lateral: float, yaw: float, longitudinal: float = 0.0,
+    params: Params,
+    side: int,
+    lateral: float,
+    yaw: float,
+    longitudinal: float = 0.0,
     roll: float | None = None,
 ) -> PaperWheelContact:
     """The paper's contact location for one wheel (eqs 10, 11, 15, 22, 24-25 with ERRATA).

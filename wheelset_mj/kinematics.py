@@ -66,12 +66,8 @@ def creepage_kernel(centre, linvel, angvel, gp, speed, out):  # type: ignore[no-
     dvx = vwx - vsx
     dvy = vwy
     dvz = vwz - vsz
-    out[OUT_VX] = (
-        dvx * out[OUT_TX] + dvy * out[OUT_TX + 1] + dvz * out[OUT_TX + 2]
-    ) / speed
-    out[OUT_VY] = (
-        dvx * out[OUT_TY] + dvy * out[OUT_TY + 1] + dvz * out[OUT_TY + 2]
-    ) / speed
+    out[OUT_VX] = (dvx * out[OUT_TX] + dvy * out[OUT_TX + 1] + dvz * out[OUT_TX + 2]) / speed
+    out[OUT_VY] = (dvx * out[OUT_TY] + dvy * out[OUT_TY + 1] + dvz * out[OUT_TY + 2]) / speed
     out[OUT_SPIN] = (
         angvel[0] * out[OUT_N]
         + (angvel[1] + speed * kappa) * out[OUT_N + 1]
@@ -170,8 +166,13 @@ def paper_creepage(
 
 
 def paper_linear_creepage(
-    params: Params, side: int, lateral: float, yaw: float, speed: float,
-    lateral_rate: float = 0.0, yaw_rate: float = 0.0,
+    params: Params,
+    side: int,
+    lateral: float,
+    yaw: float,
+    speed: float,
+    lateral_rate: float = 0.0,
+    yaw_rate: float = 0.0,
 ) -> PaperCreepage:
     """The paper's linearised creepages, eqs (76) (track) and (78) (rollers), project frame.
 

@@ -200,8 +200,8 @@ def _revolve(
     ys: Sequence[float],
     radii: Sequence[float],
     segments: int,
-    base: tuple[int, int, int],
-    face: tuple[int, int, int],
+    base: tuple[int, ...],
+    face: tuple[int, ...],
     z_offset: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """A flat-shaded solid of revolution about the y axis from a profile (y_k, rho_k).
@@ -269,14 +269,15 @@ def wheelset_mesh(params: Params, segments: int = 64) -> rr.Mesh3D:
     s_out, s_in = a0 + 0.5 * TREAD_WIDTH, a0 - 0.5 * TREAD_WIDTH
     r_out, r_in = r0 + g0 * (a0 - s_out), r0 + g0 * (a0 - s_in)
     r_fl, s_fl = r_in + FLANGE_HEIGHT, s_in - FLANGE_WIDTH
-    tread, face = (95, 95, 105), (235, 235, 235)
+    # Translucent, so that the contact points, arrows and ellipses under the treads show.
+    tread, face = (95, 95, 105, 150), (235, 235, 235, 150)
     parts = []
     for sign in (-1.0, 1.0):
         s_prof = [s_out, s_out, s_in, s_in, s_fl, s_fl]
         r_prof = [0.0, r_out, r_in, r_fl, r_fl, 0.0]
         parts.append(_revolve([sign * s for s in s_prof], r_prof, segments, tread, face))
     parts.append(_revolve([-s_fl, -s_fl, s_fl, s_fl], [0.0, AXLE_RADIUS, AXLE_RADIUS, 0.0],
-                          segments, (150, 150, 160), (150, 150, 160)))
+                          segments, (150, 150, 160, 255), (150, 150, 160, 255)))
     return _mesh(parts)
 
 
@@ -292,10 +293,10 @@ def rollers_mesh(params: Params, segments: int = 96) -> rr.Mesh3D:
     for sign in (-1.0, 1.0):
         ys = [sign * a0 + s[0]] + [sign * a0 + v for v in s] + [sign * a0 + s[-1]]
         radii = [0.0, *rho.tolist(), 0.0]
-        parts.append(_revolve(ys, radii, segments, (120, 125, 140), (230, 190, 50)))
+        parts.append(_revolve(ys, radii, segments, (120, 125, 140, 255), (230, 190, 50, 255)))
     inner = a0 - 0.5 * ROLLER_WIDTH
     parts.append(_revolve([-inner, -inner, inner, inner], [0.0, SHAFT_RADIUS, SHAFT_RADIUS, 0.0],
-                          segments, (110, 110, 120), (110, 110, 120)))
+                          segments, (110, 110, 120, 255), (110, 110, 120, 255)))
     return _mesh(parts)
 
 

@@ -9,7 +9,8 @@ the spin moment of each wheel to ``qfrc_passive``. Those forces are explicit in 
 integrator, so the time step is bounded (``wheelset_mj.timestep``).
 
 A run stops early with a status that says why and keeps every sample up to then:
-``diverged`` (non-finite or runaway state), ``derailed`` (|v| beyond
+``diverged`` (non-finite or runaway state: pose rates beyond 100 m/s or rad/s, the wheelset
+more than 1 cm off its vertical position or rolled more than 0.1 rad), ``derailed`` (|v| beyond
 ``flange.derailment_displacement``), ``interrupted`` (Ctrl-C, or ``stop()`` from a hook).
 """
 
@@ -47,7 +48,9 @@ from wheelset_mj.model import Dof, build_model, roller_quaternion
 from wheelset_mj.params import Params
 from wheelset_mj.timestep import stable_time_step
 
-RUNAWAY_VELOCITY = 1.0e3  # [m/s or rad/s] beyond this in any pose rate the run has diverged
+RUNAWAY_VELOCITY = 100.0  # [m/s or rad/s] beyond this in any pose rate the run has diverged
+RUNAWAY_VERTICAL = 0.01  # [m] |w| beyond this: lifted off or sunk through the support
+RUNAWAY_ROLL = 0.1  # [rad] |phi| beyond this: the contact model no longer applies
 
 
 class RunStatus(Enum):
@@ -153,7 +156,10 @@ class Simulation:
     ``creep_model``: "linear" (Kalker), "fastsim" or "saturated"; ``kinematics``: "exact"
     (exact contact search and creepages) or "paper" (the paper's closed forms); ``dt``: the
     time step [s], default a safe fraction of the stable limit, refused above that limit;
-    ``flange``: flange contact on or off; ``fastsim_grid``: FASTSIM elements (x, y).
+    ``flange``: flange contact on or off; ``fastsim_grid``: FASTSIM elements (x, y);
+    ``compiled=False``: the plain-Python reference callback; ``frame_speed`` [m/s]: speed of the
+    simulation frame relative to the track frame, for the Galilean check only (with it, the
+    rails stand still and the wheelset starts at +frame_speed; use without suspension).
     """
 
     def __init__(
@@ -166,6 +172,7 @@ class Simulation:
         flange: bool = True,
         fastsim_grid: tuple[int, int] = (20, 20),
         compiled: bool = True,
+        frame_speed: float = 0.0,
     ) -> None:
         if not (isinstance(speed, int | float) and math.isfinite(speed) and speed > 0.0):
             raise ScenarioError(f"speed must be a finite number > 0 [m/s], got {speed!r}")
@@ -179,8 +186,10 @@ class Simulation:
         else:
             self.dt = self.step_limit.check(float(dt))
         self.setup: ContactSetup = build_contact_setup(
-            params, self.speed, self.creep_model, self.kinematics, flange, fastsim_grid
+            params, self.speed, self.creep_model, self.kinematics, flange, fastsim_grid,
+            frame_speed=frame_speed,
         )
+        self.frame_speed = float(frame_speed)
         self.built = build_model(params, self.dt)
         self.model = self.built.model
         self.data = mujoco.MjData(self.model)
@@ -197,6 +206,7 @@ class Simulation:
         d.qpos[Dof.LATERAL] = initial_lateral
         d.qpos[Dof.YAW] = initial_yaw
         d.qvel[Dof.SPIN] = self.speed / self.params.wheelset.rolling_radius
+        d.qvel[Dof.LONGITUDINAL] = self.frame_speed
         d.xfrc_applied[self.built.wheelset_body, 2] = -self.params.load.extra_axle_load
         self.callback.reset()
         mujoco.mj_forward(self.model, d)
@@ -288,6 +298,14 @@ class Simulation:
             return (
                 RunStatus.DIVERGED,
                 f"pose rate exceeded {RUNAWAY_VELOCITY:g} at t = {d.time:.6g} s",
+            )
+        vertical, roll = float(d.qpos[Dof.VERTICAL]), float(d.qpos[Dof.ROLL])
+        if abs(vertical) > RUNAWAY_VERTICAL or abs(roll) > RUNAWAY_ROLL:
+            return (
+                RunStatus.DIVERGED,
+                f"vertical {vertical:.3g} m / roll {roll:.3g} rad left the contact's range "
+                f"(|w| <= {RUNAWAY_VERTICAL:g} m, |phi| <= {RUNAWAY_ROLL:g} rad) at "
+                f"t = {d.time:.6g} s; a smaller dt may help",
             )
         lateral = float(d.qpos[Dof.LATERAL])
         if abs(lateral) > derail:

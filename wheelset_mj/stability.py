@@ -257,10 +257,7 @@ def least_damped(model: LinearModel, speed: float) -> LeastDamped:
     else:
         vec = vecs[:, i]
     lateral, yaw = complex(vec[0]), complex(vec[1])
-    if abs(lateral) > 0.0:
-        mode = (1.0 + 0.0j, yaw / lateral)
-    else:
-        mode = (0.0j, 1.0 + 0.0j)
+    mode = (1.0 + 0.0j, yaw / lateral) if abs(lateral) > 0.0 else (0.0j, 1.0 + 0.0j)
     return LeastDamped(
         speed=v,
         growth_rate=s.real,
@@ -380,10 +377,10 @@ def parse_speed_range(text: str) -> NDArray[np.float64]:
     count = int(math.floor((hi - lo) / step + 1e-9)) + 1
     if count > 100000:
         raise ParameterError(f"--speeds gives {count} points; at most 100000 (raise STEP)")
-    grid = lo + step * np.arange(count)
+    grid = lo + step * np.arange(count, dtype=np.float64)
     if grid[-1] < hi - 1e-9 * step:
         grid = np.append(grid, hi)
-    return grid
+    return np.asarray(grid, dtype=np.float64)
 
 
 def analyse(

@@ -1,4 +1,4 @@
-"""Closed-form linear models of the wheelset in the lateral subspace q = (v, psi), track and rollers.
+"""Closed-form linear models of the wheelset in the lateral subspace q = (v, psi): track, rollers.
 
 Every model here is written as
 
@@ -72,7 +72,8 @@ Resulting matrices (``f`` at the nominal normal load per wheel, ``e`` = shift pe
           [-2 f23 S0,         2 f11 a0^2 + 2 f33]]
     G  = [[0, -Iy A0 / r0], [Iy A0 / r0, 0]]
     Cs = [[cy, 0], [0, 2 cx b^2]]
-    K  = [[ky + P C0 - 2 f23 S0 kappa A0 - 2 f23 s0 gamma0 (C0 - A0),  -2 f22 S0 + 2 A0 f33 s0 e / r0],
+    K  = [[ky + P C0 - 2 f23 S0 kappa A0 - 2 f23 s0 gamma0 (C0 - A0),
+           -2 f22 S0 + 2 A0 f33 s0 e / r0],
           [2 f11 F lambda a0 / r0 - 2 f33 kappa A0,
            2 kx b^2 + 2 f23 - P D0_eff - 2 f23 s0 e (1 + a0 gamma0 / r0)]]
 

@@ -263,7 +263,7 @@ def numerical_model(
     prov = PaperContacts(params, kin) if provider is None else provider
     sup = support_from_params(params)
     ws, sus = params.wheelset, params.suspension
-    jac = {"creep": np.zeros((2, 4)), "normal_load": np.zeros((2, 4)), "gyroscopic": np.zeros((2, 4))}
+    jac = {name: np.zeros((2, 4)) for name in ("creep", "normal_load", "gyroscopic")}
     for i in range(4):
         h = step if i < 2 else step * speed
         plus = np.zeros(4)

@@ -72,6 +72,4 @@ class Support:
 
 def support_from_params(params: Params) -> Support:
     """The support of a parameter set: kappa = ``params.support_curvature``, R_R = crown."""
-    return Support(
-        curvature=params.support_curvature, profile_radius=params.support.profile_radius
-    )
+    return Support(curvature=params.support_curvature, profile_radius=params.support.profile_radius)

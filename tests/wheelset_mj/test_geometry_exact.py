@@ -62,8 +62,9 @@ def test_centred_pose_is_the_nominal_contact(gp):
     for side, sg in ((0, -1.0), (1, 1.0)):
         o = out[side]
         assert np.allclose(o[OUT_P : OUT_P + 3], [0.0, sg * A0_HALF, -R0], atol=1e-15)
-        assert np.allclose(o[OUT_N : OUT_N + 3], [0.0, -sg * math.sin(G0), math.cos(G0)],
-                           atol=1e-15)
+        assert np.allclose(
+            o[OUT_N : OUT_N + 3], [0.0, -sg * math.sin(G0), math.cos(G0)], atol=1e-15
+        )
         assert abs(o[OUT_GAP]) < 1e-15 and o[OUT_RW] == pytest.approx(R0, rel=1e-15)
         assert o[OUT_ANGLE] == pytest.approx(G0, rel=1e-13)
         assert o[OUT_SUPPORT_CURV] == pytest.approx(kappa, rel=1e-13, abs=1e-15)
@@ -92,8 +93,9 @@ def test_numba_kernel_equals_reference_twin(gp, model):
         for side in (0, 1):
             out = np.zeros(N_OUT)
             it = wheel_contact(centre, rot, lv, angvel, side, gp, speed, model, np.zeros(2), out)
-            ref = wheel_contact_reference(centre, rot, lv, angvel, side, gp, speed, model,
-                                          np.zeros(2))
+            ref = wheel_contact_reference(
+                centre, rot, lv, angvel, side, gp, speed, model, np.zeros(2)
+            )
             assert it >= 0
             slots = [i for i in range(N_OUT) if i != OUT_ITER]
             assert np.allclose(out[slots], ref[slots], rtol=1e-9, atol=1e-12)
@@ -152,9 +154,9 @@ def test_track_coefficients_match_the_closed_forms():
     """Eq 9 and 13 on track: effective A0, C0, D0, lambda within 0.5 %."""
     c = paper_coefficients(P)
     eff = effective_coefficients(TRACK)
-    assert eff.A0 == pytest.approx(c.A0, rel=5e-3)
-    assert eff.C0 == pytest.approx(c.C0, rel=5e-3)
-    assert eff.D0 == pytest.approx(c.D0, rel=5e-3)
+    assert pytest.approx(c.A0, rel=5e-3) == eff.A0
+    assert pytest.approx(c.C0, rel=5e-3) == eff.C0
+    assert pytest.approx(c.D0, rel=5e-3) == eff.D0
     assert eff.lambda_ == pytest.approx(c.lambda_, rel=5e-3)
     assert eff.shift_per_yaw == pytest.approx(-R0 * G0, rel=5e-3)  # eq 15, right wheel
 
@@ -169,7 +171,7 @@ def test_roller_D0_is_not_the_tracks():
     eff = effective_coefficients(ROLLERS)
     eff_track = effective_coefficients(TRACK)
     b0 = A0_HALF - R0 * G0
-    assert eff.D0 == pytest.approx(eff_track.D0 + b0**2 / (R0 + RR), rel=5e-3)
+    assert pytest.approx(eff_track.D0 + b0**2 / (R0 + RR), rel=5e-3) == eff.D0
     assert eff.D0 > 10 * c.D0
     for name in ("A0", "C0", "lambda_"):
         assert getattr(eff, name) == pytest.approx(getattr(eff_track, name), rel=1e-9)

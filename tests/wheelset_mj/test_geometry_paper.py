@@ -22,12 +22,12 @@ def test_coefficients_follow_eqs_9_13_26_76():
     c = paper_coefficients(P)
     a_0 = g0 / (a0 - r0 * g0)
     b_0 = g0 / (a0 + rr * g0)
-    assert c.A0 == pytest.approx(a_0, rel=1e-14)
-    assert c.B0 == pytest.approx(b_0, rel=1e-14)
-    assert c.C0 == pytest.approx(a_0 + a_0**2 / b_0, rel=1e-14)
-    assert c.D0 == pytest.approx(g0**2 / a_0, rel=1e-14)
+    assert pytest.approx(a_0, rel=1e-14) == c.A0
+    assert pytest.approx(b_0, rel=1e-14) == c.B0
+    assert pytest.approx(a_0 + a_0**2 / b_0, rel=1e-14) == c.C0
+    assert pytest.approx(g0**2 / a_0, rel=1e-14) == c.D0
     assert c.lambda_ == pytest.approx(a_0 * a0 + rr * g0 * a_0, rel=1e-14)
-    assert c.S0 == pytest.approx(1 + a_0 * r0 + g0 * c.lambda_, rel=1e-14)
+    assert pytest.approx(1 + a_0 * r0 + g0 * c.lambda_, rel=1e-14) == c.S0
     assert c.b0 == pytest.approx(a0 - r0 * g0, rel=1e-14)
     assert math.isinf(c.b_r)
     assert paper_coefficients(ROLLERS).b_r == pytest.approx(a0 + 0.9 * g0, rel=1e-14)
@@ -38,8 +38,10 @@ def test_eq12_reduces_to_eq13_for_a_cone():
     c = paper_coefficients(P)
     ws, rr = P.wheelset, P.support.profile_radius
     r_w = 1e12
-    eq12 = (r_w * ws.cone_angle / (r_w - rr)) * (ws.contact_half_distance + rr * ws.cone_angle) / (
-        ws.contact_half_distance - ws.rolling_radius * ws.cone_angle
+    eq12 = (
+        (r_w * ws.cone_angle / (r_w - rr))
+        * (ws.contact_half_distance + rr * ws.cone_angle)
+        / (ws.contact_half_distance - ws.rolling_radius * ws.cone_angle)
     )
     assert eq12 == pytest.approx(c.lambda_, rel=1e-10)
 
@@ -83,8 +85,13 @@ def test_mirrored_pose_gives_mirrored_contacts_and_eq_7_8():
     r, le = (paper_wheel_contact(ROLLERS, s, 0.002, 0.001, 0.003) for s in (0, 1))
     rm, lm = (paper_wheel_contact(ROLLERS, s, -0.002, -0.001, 0.003) for s in (0, 1))
     for a, b in ((r, lm), (le, rm)):
-        for name in ("rolling_radius", "lateral_position", "shift", "support_shift",
-                     "contact_angle"):
+        for name in (
+            "rolling_radius",
+            "lateral_position",
+            "shift",
+            "support_shift",
+            "contact_angle",
+        ):
             assert getattr(a, name) == pytest.approx(getattr(b, name), rel=1e-13), name
     w, phi = paper_constrained_pose(P, 0.002, 0.001)
     assert phi == pytest.approx(c.A0 * 0.002, rel=1e-14)  # eq 7: phi_p = -A0 v_p

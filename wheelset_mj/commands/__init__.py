@@ -1,4 +1,11 @@
 """Sub-commands of ``wheelset-mj``; each module defines ``register(subparsers, parent)``, which
 adds its parser with ``handler=run``. Add a module's name here to expose it."""
 
-COMMAND_MODULES: tuple[str, ...] = ("params", "patch", "tables", "geometry", "simulate")
+COMMAND_MODULES: tuple[str, ...] = (
+    "params",
+    "patch",
+    "tables",
+    "geometry",
+    "simulate",
+    "stability",
+)

@@ -18,17 +18,39 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         help="contact geometry and creepages in steady rolling at the constrained pose",
     )
     p.add_argument(
-        "--kinematics", choices=["paper", "exact"], default="exact",
+        "--kinematics",
+        choices=["paper", "exact"],
+        default="exact",
         help="paper closed forms (eqs 7-28, 48-49, with ERRATA) or the exact contact search",
     )
-    p.add_argument("--lateral", type=float, default=0.0, metavar="V",
-                   help="lateral displacement v [m], + left (default 0)")
-    p.add_argument("--yaw", type=float, default=0.0, metavar="PSI",
-                   help="yaw angle psi [rad], + about z up (default 0)")
-    p.add_argument("--longitudinal", type=float, default=0.0, metavar="U",
-                   help="longitudinal displacement u [m], + forward (matters on rollers)")
-    p.add_argument("--speed", type=float, default=30.0, metavar="V",
-                   help="rolling speed V [m/s] > 0 (default 30)")
+    p.add_argument(
+        "--lateral",
+        type=float,
+        default=0.0,
+        metavar="V",
+        help="lateral displacement v [m], + left (default 0)",
+    )
+    p.add_argument(
+        "--yaw",
+        type=float,
+        default=0.0,
+        metavar="PSI",
+        help="yaw angle psi [rad], + about z up (default 0)",
+    )
+    p.add_argument(
+        "--longitudinal",
+        type=float,
+        default=0.0,
+        metavar="U",
+        help="longitudinal displacement u [m], + forward (matters on rollers)",
+    )
+    p.add_argument(
+        "--speed",
+        type=float,
+        default=30.0,
+        metavar="V",
+        help="rolling speed V [m/s] > 0 (default 30)",
+    )
     p.add_argument("--json", action="store_true", help="print JSON (SI units)")
     p.set_defaults(handler=run)
 
@@ -62,7 +84,10 @@ def payload(state: SteadyRolling) -> dict[str, Any]:
             for w in state.wheels
         ],
         "coefficients": {
-            "A0": state.A0, "C0": state.C0, "D0": state.D0, "lambda": state.lambda_,
+            "A0": state.A0,
+            "C0": state.C0,
+            "D0": state.D0,
+            "lambda": state.lambda_,
         },
         "longitudinal_creepage_factor": state.longitudinal_creepage_factor,
     }
@@ -103,8 +128,12 @@ def run(args: argparse.Namespace) -> int:
     """Print the steady-rolling contact state (table, or JSON with ``--json``)."""
     params = params_from_args(args)
     state = steady_rolling(
-        params, GeometryModel(args.kinematics), lateral=args.lateral, yaw=args.yaw,
-        longitudinal=args.longitudinal, speed=args.speed,
+        params,
+        GeometryModel(args.kinematics),
+        lateral=args.lateral,
+        yaw=args.yaw,
+        longitudinal=args.longitudinal,
+        speed=args.speed,
     )
     if args.json:
         out = payload(state)
