@@ -95,6 +95,9 @@ __all__ = [
     "constrained_pose",
     "EffectiveCoefficients",
     "effective_coefficients",
+    "WheelState",
+    "SteadyRolling",
+    "steady_rolling",
 ]
 
 MODEL_EXACT = 0

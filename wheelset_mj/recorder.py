@@ -53,7 +53,7 @@ from __future__ import annotations
 import math
 import socket
 import subprocess
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from types import TracebackType
 from typing import TYPE_CHECKING, Any
@@ -113,21 +113,24 @@ SHAFT_RADIUS = 0.1
 PATCH_PIXELS = 96
 PATCH_MARGIN = 1.08
 
-# The series: (entity, names per instance, source). Instances: 1 (pose) or 2 (wheels).
+# The series: (entity, label, source, colours). Pose series have one instance; wheel series two
+# (instance 0 the right wheel, 1 the left), reds for the right wheel and blues for the left.
+_RIGHT, _LEFT = WHEEL_COLORS
+_RIGHT_2, _LEFT_2 = (245, 165, 40), (60, 195, 215)
 POSE_SERIES = (
-    ("series/pose/lateral", "v lateral [m]", Dof.LATERAL),
-    ("series/pose/yaw", "psi yaw [rad]", Dof.YAW),
-    ("series/pose/roll", "phi roll [rad]", Dof.ROLL),
+    ("series/pose/lateral", "v lateral [m]", Dof.LATERAL, (30, 140, 60)),
+    ("series/pose/yaw", "psi yaw [rad]", Dof.YAW, (150, 70, 200)),
+    ("series/pose/roll", "phi roll [rad]", Dof.ROLL, (200, 150, 30)),
 )
 WHEEL_SERIES = (
-    ("series/normal_force", "N {} [N]", OUT_N),
-    ("series/creep_force/x", "Tx {} [N]", OUT_TX),
-    ("series/creep_force/y", "Ty {} [N]", OUT_TY),
-    ("series/spin_moment", "Mz {} [N m]", OUT_MZ),
-    ("series/creepage/x", "vx {} [-]", OUT_VX),
-    ("series/creepage/y", "vy {} [-]", OUT_VY),
-    ("series/creepage/spin", "phi_s {} [1/m]", OUT_SPIN),
-    ("series/adhesion", "adhesion fraction {} [-]", OUT_ADHESION),
+    ("series/normal_force", "N {} [N]", OUT_N, (_RIGHT, _LEFT)),
+    ("series/creep_force/x", "Tx {} [N]", OUT_TX, (_RIGHT, _LEFT)),
+    ("series/creep_force/y", "Ty {} [N]", OUT_TY, (_RIGHT_2, _LEFT_2)),
+    ("series/spin_moment", "Mz {} [N m]", OUT_MZ, (_RIGHT, _LEFT)),
+    ("series/creepage/x", "vx {} [-]", OUT_VX, (_RIGHT, _LEFT)),
+    ("series/creepage/y", "vy {} [-]", OUT_VY, (_RIGHT_2, _LEFT_2)),
+    ("series/spin_creepage", "phi_s {} [1/m]", OUT_SPIN, (_RIGHT, _LEFT)),
+    ("series/adhesion", "adhesion fraction {} [-]", OUT_ADHESION, (_RIGHT, _LEFT)),
 )
 SPIN_RATE_SERIES = ("series/spin_rate", "spin rate [rad/s]")
 
@@ -196,43 +199,47 @@ def contact_frames(normal: np.ndarray, yaw: np.ndarray) -> tuple[np.ndarray, np.
     return t1, t2
 
 
+Color = tuple[int, int, int, int]
+
+
 def _revolve(
     ys: Sequence[float],
     radii: Sequence[float],
     segments: int,
-    base: tuple[int, ...],
-    face: tuple[int, ...],
+    fill: Callable[[int, int], Color | None],
     z_offset: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """A flat-shaded solid of revolution about the y axis from a profile (y_k, rho_k).
+    """A flat-shaded surface of revolution about the y axis from a profile (y_k, rho_k).
 
-    Profile segments at constant y (the end faces) are painted in eight alternating sectors
-    (``base`` / ``face`` colours), so a turning body shows its rotation. Returns vertices,
-    triangles, normals and colours (one vertex per triangle corner).
+    ``fill(k, s)`` gives the colour of the quad between profile points k, k+1 and angular
+    segments s, s+1 (of ``segments``), or None to leave it open. Returns vertices, triangles,
+    normals (away from the axis, or from the mid-plane on the end faces) and colours.
     """
     theta = np.linspace(0.0, 2.0 * np.pi, segments + 1)
     verts: list[np.ndarray] = []
-    cols: list[np.ndarray] = []
+    cols: list[Color] = []
     for k in range(len(ys) - 1):
         y0, y1, r0, r1 = ys[k], ys[k + 1], radii[k], radii[k + 1]
-        radial = abs(y1 - y0) < 1e-12
         for s in range(segments):
+            color = fill(k, s)
+            if color is None:
+                continue
             ta, tb = theta[s], theta[s + 1]
             p00 = (r0 * math.sin(ta), y0, r0 * math.cos(ta) + z_offset)
             p01 = (r0 * math.sin(tb), y0, r0 * math.cos(tb) + z_offset)
             p10 = (r1 * math.sin(ta), y1, r1 * math.cos(ta) + z_offset)
             p11 = (r1 * math.sin(tb), y1, r1 * math.cos(tb) + z_offset)
             verts.append(np.array([p00, p10, p11, p00, p11, p01]))
-            sector = (s * 8) // segments
-            color = face if (radial and sector % 2 == 0) else base
-            cols.append(np.tile(color, (6, 1)))
+            cols.append(color)
     v = np.concatenate(verts)
-    c = np.concatenate(cols).astype(np.uint8)
+    c = np.repeat(np.array(cols, dtype=np.uint8), 6, axis=0)
     tri = v.reshape(-1, 3, 3)
-    nrm = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])  # static mesh, built once
+    e1, e2 = tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]
+    nrm = np.stack([e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1],
+                    e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2],
+                    e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]], -1)
     length = np.linalg.norm(nrm, axis=-1, keepdims=True)
     nrm = np.where(length > 0.0, nrm / np.where(length > 0.0, length, 1.0), 0.0)
-    # Point the normals away from the axis (faces: away from the body's mid-plane in y).
     centre = tri.mean(axis=1)
     mid_y = 0.5 * (min(ys) + max(ys))
     outward = np.stack([centre[:, 0], centre[:, 1] - mid_y, centre[:, 2] - z_offset], -1)
@@ -260,43 +267,73 @@ def _mesh(parts: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]) ->
     )
 
 
-def wheelset_mesh(params: Params, segments: int = 64) -> rr.Mesh3D:
+SPOKES = 5
+
+
+def _spoke(s: int, segments: int) -> bool:
+    """Whether angular segment s of ``segments`` lies in one of ``SPOKES`` spokes (about 14 deg
+    wide each)."""
+    per = segments / SPOKES
+    return (s % per) < 0.04 * segments
+
+
+def wheelset_mesh(params: Params, segments: int = 90) -> rr.Mesh3D:
     """The dicone in its body frame: treads r(s) = r0 + gamma0 (a0 - s) for |y| = s within
     ``TREAD_WIDTH`` / 2 of a0 (radius r0 at the nominal contact), a flange on the inner side, the
-    axle. Dark and light sectors on the wheel faces show the spin."""
+    axle. The wheel webs are open between five spokes, so the turning spokes show the spin and
+    the contact points, force arrows and ellipses under the treads stay visible."""
     ws = params.wheelset
     r0, a0, g0 = ws.rolling_radius, ws.contact_half_distance, ws.cone_angle
     s_out, s_in = a0 + 0.5 * TREAD_WIDTH, a0 - 0.5 * TREAD_WIDTH
     r_out, r_in = r0 + g0 * (a0 - s_out), r0 + g0 * (a0 - s_in)
     r_fl, s_fl = r_in + FLANGE_HEIGHT, s_in - FLANGE_WIDTH
-    # Translucent, so that the contact points, arrows and ellipses under the treads show.
-    tread, face = (95, 95, 105, 150), (235, 235, 235, 150)
+    r_hub, r_rim = 0.16, r_out - 0.05
+    tread: Color = (90, 90, 100, 255)
+    rim: Color = (150, 150, 160, 255)
+    spoke: Color = (225, 90, 40, 255)
+    # Profile: outer face (hub, web, rim), tread, flange, inner face (rim, web, hub).
+    s_prof = [s_out, s_out, s_out, s_out, s_in, s_in, s_fl, s_fl, s_fl, s_fl]
+    r_prof = [0.0, r_hub, r_rim, r_out, r_in, r_fl, r_fl, r_rim, r_hub, 0.0]
+    web = {1, 7}  # profile segments that are spokes only
+
+    def fill(k: int, s: int) -> Color | None:
+        if k in web:
+            return spoke if _spoke(s, segments) else None
+        return tread if k in (3, 4, 5) else rim
+
     parts = []
     for sign in (-1.0, 1.0):
-        s_prof = [s_out, s_out, s_in, s_in, s_fl, s_fl]
-        r_prof = [0.0, r_out, r_in, r_fl, r_fl, 0.0]
-        parts.append(_revolve([sign * s for s in s_prof], r_prof, segments, tread, face))
+        parts.append(_revolve([sign * v for v in s_prof], r_prof, segments, fill))
+    axle: Color = (150, 150, 160, 255)
     parts.append(_revolve([-s_fl, -s_fl, s_fl, s_fl], [0.0, AXLE_RADIUS, AXLE_RADIUS, 0.0],
-                          segments, (150, 150, 160, 255), (150, 150, 160, 255)))
+                          segments, lambda k, s: axle))
     return _mesh(parts)
 
 
-def rollers_mesh(params: Params, segments: int = 96) -> rr.Mesh3D:
+def rollers_mesh(params: Params, segments: int = 120) -> rr.Mesh3D:
     """The two crowned rollers and their shaft about the roller axis (the entity origin):
     rolling radius r_r at y = +-a0, crown rho(s) = r_r - (R_R - sqrt(R_R^2 - s^2)) across the
-    width; yellow and grey sectors on the faces show the rotation."""
+    width; yellow sectors on the end faces show the rotation."""
     rr_, crown = params.support.roller_radius, params.support.profile_radius
     a0 = params.wheelset.contact_half_distance
     s = np.linspace(-0.5 * ROLLER_WIDTH, 0.5 * ROLLER_WIDTH, 9)
     rho = rr_ - (crown - np.sqrt(np.maximum(0.0, crown * crown - s * s)))
+    body: Color = (120, 125, 140, 255)
+    mark: Color = (230, 190, 50, 255)
+    last = len(s)
+
+    def fill(k: int, seg: int) -> Color:
+        face = k in (0, last)
+        return mark if face and (seg * 8 // segments) % 2 == 0 else body
+
     parts = []
     for sign in (-1.0, 1.0):
         ys = [sign * a0 + s[0]] + [sign * a0 + v for v in s] + [sign * a0 + s[-1]]
-        radii = [0.0, *rho.tolist(), 0.0]
-        parts.append(_revolve(ys, radii, segments, (120, 125, 140, 255), (230, 190, 50, 255)))
+        parts.append(_revolve(ys, [0.0, *rho.tolist(), 0.0], segments, fill))
     inner = a0 - 0.5 * ROLLER_WIDTH
+    shaft: Color = (110, 110, 120, 255)
     parts.append(_revolve([-inner, -inner, inner, inner], [0.0, SHAFT_RADIUS, SHAFT_RADIUS, 0.0],
-                          segments, (110, 110, 120, 255), (110, 110, 120, 255)))
+                          segments, lambda k, seg: shaft))
     return _mesh(parts)
 
 
@@ -352,13 +389,13 @@ def patch_images(
 # Blueprint
 
 
-def default_blueprint(params: Params, force_scale: float = 1e-6,
-                      ellipse_scale: float = 5.0) -> rrb.Blueprint:
+def default_blueprint(params: Params, force_scale: float = 5e-6,
+                      ellipse_scale: float = 10.0) -> rrb.Blueprint:
     """The 3D view large on the left with the four patch images under it; on the right the
     time-series plots (pose; normal forces; creep forces; creepages; adhesion fraction)."""
     rollers = params.support.kind is SupportKind.ROLLERS
-    target = (0.0, 0.0, -0.8 if rollers else -0.25)
-    eye = (3.2, 3.4, 1.0) if rollers else (2.4, 2.6, 0.7)
+    target = (0.0, 0.25, -0.7) if rollers else (0.0, 0.25, -0.35)
+    eye = (2.6, 3.0, 0.3) if rollers else (1.7, 2.2, 0.15)
     scene = rrb.Spatial3DView(
         origin="scene",
         name=(
@@ -370,17 +407,17 @@ def default_blueprint(params: Params, force_scale: float = 1e-6,
     )
     patches = rrb.Horizontal(
         *[
-            rrb.Spatial2DView(origin=f"patches/{side}/{kind}", name=f"{side} wheel: {label}")
+            rrb.Spatial2DView(origin=f"patches/{side}/{kind}", name=f"{side}: {label}")
             for side in SIDES
-            for kind, label in (("adhesion", "adhesion (blue) / slip"),
-                                ("traction", "|p| / mu p_max"))
+            for kind, label in (("adhesion", "stick/slip"), ("traction", "|p|/mu p_max"))
         ]
     )
     plots = rrb.Vertical(
         rrb.TimeSeriesView(origin="series/pose", name="lateral v [m], yaw psi, roll phi [rad]"),
         rrb.TimeSeriesView(origin="series/normal_force", name="normal forces N [N]"),
         rrb.TimeSeriesView(origin="series/creep_force", name="creep forces Tx, Ty [N]"),
-        rrb.TimeSeriesView(origin="series/creepage", name="creepages vx, vy [-], spin [1/m]"),
+        rrb.TimeSeriesView(origin="series/creepage", name="creepages vx, vy [-]"),
+        rrb.TimeSeriesView(origin="series/spin_creepage", name="spin creepage phi_s [1/m]"),
         rrb.TimeSeriesView(origin="series/adhesion", name="adhesion fraction [-]"),
     )
     return rrb.Blueprint(
@@ -434,8 +471,8 @@ class Recorder:
         chunk_samples: int = 500,
         serve: bool = False,
         application_id: str = "wheelset_mj",
-        force_scale: float = 1e-6,
-        ellipse_scale: float = 5.0,
+        force_scale: float = 5e-6,
+        ellipse_scale: float = 10.0,
         patch_grid: tuple[int, int] = (32, 32),
         grpc_port: int = 0,
         web_port: int = 0,
@@ -588,11 +625,12 @@ class Recorder:
                 rr.Arrows3D.from_fields(colors=WHEEL_COLORS, radii=[0.004, 0.004]), static=True)
         rec.log("scene/contacts/ellipses",
                 rr.Ellipsoids3D.from_fields(colors=WHEEL_COLORS, fill_mode="solid"), static=True)
-        for entity, label, _dof in POSE_SERIES:
-            rec.log(entity, rr.SeriesLines(names=[label], widths=[1.5]), static=True)
-        for entity, label, _col in WHEEL_SERIES:
+        for entity, label, _dof, color in POSE_SERIES:
+            rec.log(entity, rr.SeriesLines(names=[label], colors=[color], widths=[1.5]),
+                    static=True)
+        for entity, label, _col, colors in WHEEL_SERIES:
             rec.log(entity, rr.SeriesLines(names=[label.format(s) for s in SIDES],
-                                           colors=WHEEL_COLORS, widths=[1.5, 1.5]), static=True)
+                                           colors=colors, widths=[1.5, 1.5]), static=True)
         rec.log(SPIN_RATE_SERIES[0], rr.SeriesLines(names=[SPIN_RATE_SERIES[1]]), static=True)
         info = (
             f"# wheelset_mj run\n\nsupport: {params.support.kind.value}, V = {speed:g} m/s, "
@@ -627,9 +665,9 @@ class Recorder:
             translation=q[:, :3], quaternion=quat))
         self._send_support(t, idx)
         self._send_contacts(q, w, idx, n)
-        for entity, _label, dof in POSE_SERIES:
+        for entity, _label, dof, _color in POSE_SERIES:
             rec.send_columns(entity, idx, rr.Scalars.columns(scalars=q[:, dof]))
-        for entity, _label, col in WHEEL_SERIES:
+        for entity, _label, col, _colors in WHEEL_SERIES:
             values = w[:, :, col]
             if np.all(np.isnan(values)):
                 continue
@@ -740,8 +778,8 @@ def record_result(
     patch_rate: float = 10.0,
     chunk_samples: int = 500,
     application_id: str = "wheelset_mj",
-    force_scale: float = 1e-6,
-    ellipse_scale: float = 5.0,
+    force_scale: float = 5e-6,
+    ellipse_scale: float = 10.0,
 ) -> Path:
     """Write a finished ``Result`` to ``path`` with the same layout as ``Recorder``; returns it.
 

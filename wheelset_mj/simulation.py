@@ -17,8 +17,11 @@ more than 1 cm off its vertical position or rolled more than 0.1 rad), ``deraile
 from __future__ import annotations
 
 import math
+import signal
+import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
@@ -195,6 +198,7 @@ class Simulation:
         self.data = mujoco.MjData(self.model)
         self.callback = ContactCallback(self.setup, compiled=compiled)
         self._stop_requested = False
+        self._stop_reason = ""
         self.samples = SampleBuffers(1)
         self.reset()
 
@@ -211,9 +215,24 @@ class Simulation:
         self.callback.reset()
         mujoco.mj_forward(self.model, d)
 
-    def stop(self) -> None:
+    def stop(self, reason: str = "stopped on request") -> None:
         """Ask a running ``run`` to stop after the current sample (status "interrupted")."""
+        self._stop_reason = reason
         self._stop_requested = True
+
+    @contextmanager
+    def _sigint_stops_the_run(self) -> Iterator[None]:
+        """Ctrl-C (SIGINT) stops the run at the next sample instead of raising inside MuJoCo's
+        callback (where the exception would be lost); main thread only."""
+        if threading.current_thread() is not threading.main_thread():
+            yield
+            return
+        previous = signal.getsignal(signal.SIGINT)
+        signal.signal(signal.SIGINT, lambda *_: self.stop("interrupted (Ctrl-C)"))
+        try:
+            yield
+        finally:
+            signal.signal(signal.SIGINT, previous)
 
     def run(
         self,
@@ -252,7 +271,7 @@ class Simulation:
         derail = self.params.flange.derailment_displacement
         start = time.perf_counter()
         try:
-            with installed(self.callback):
+            with installed(self.callback), self._sigint_stops_the_run():
                 for index in range(1, n_samples):
                     mujoco.mj_step(m, d, stride)
                     steps += stride
@@ -265,7 +284,7 @@ class Simulation:
                         status, message = verdict
                         break
                     if self._stop_requested:
-                        status, message = RunStatus.INTERRUPTED, "stopped on request"
+                        status, message = RunStatus.INTERRUPTED, self._stop_reason
                         break
                     if progress is not None and index % progress_every == 0:
                         progress(index / (n_samples - 1))

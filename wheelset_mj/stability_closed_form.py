@@ -96,6 +96,7 @@ from wheelset_mj.params import Params
 
 __all__ = [
     "ContactFrame",
+    "consistent_height_creepage_factor",
     "Kinematics",
     "LinearCoefficients",
     "LinearModel",
@@ -127,7 +128,7 @@ class Kinematics(Enum):
     """Which contact kinematics fills the linear model's coefficients."""
 
     PAPER = "paper"  # the paper's closed forms (eqs 7-28, 48-49, 76-78), ERRATA applied
-    EXACT = "exact"  # contact heights consistent with the roll (ERRATA, "suspect")
+    EXACT = "exact"  # the exact contact search's manifold and creepages (ERRATA, "suspect")
 
 
 @dataclass(frozen=True)
@@ -197,10 +198,12 @@ def _validated_kinematics(kinematics: Kinematics | str) -> Kinematics:
 def linear_coefficients(params: Params, kinematics: Kinematics | str) -> LinearCoefficients:
     """The coefficient record for ``params`` (its support) and a kinematics model.
 
-    ``PAPER``: eqs 9, 13, 76, 78 (F = 1 + r0 kappa), the corrected eq 24 for the shift and the
-    derived D0_eff. ``EXACT``: the same geometry, with the contact height consistent with the
-    roll, so ``F = 1 + r0 kappa A0 R_R gamma0 / lambda`` (module docstring). Both are finite and
-    continuous as kappa -> 0 (no r_r - something cancellations).
+    ``PAPER``: eqs 9, 13, 76, 78 (F = 1 + r0 kappa = (r0 + r_r) / r_r), the corrected eq 24 for
+    the shift and the derived D0_eff; finite and continuous as kappa -> 0.
+    ``EXACT``: the exact contact search's constraint manifold and steady-rolling creepages
+    (``wheelset_mj.geometry.effective_coefficients``, ``pose_contacts``): A0, C0, D0, lambda,
+    the shift per yaw, F = (d nu_x,right / dv) r0 / lambda, the zero-order spin and its
+    derivative in v. S0 stays the paper's (the steady-rolling search has no pose rates).
     """
     from wheelset_mj.geometry import paper_coefficients
 
@@ -209,13 +212,8 @@ def linear_coefficients(params: Params, kinematics: Kinematics | str) -> LinearC
     ws = params.wheelset
     r0, a0, g0 = ws.rolling_radius, ws.contact_half_distance, ws.cone_angle
     kappa = params.support_curvature
-    crown = params.support.profile_radius
     denom = 1.0 + r0 * kappa
-    if kin is Kinematics.PAPER:
-        factor = 1.0 + r0 * kappa  # (r0 + r_r) / r_r, eq 78
-    else:
-        factor = 1.0 + r0 * kappa * pc.A0 * crown * g0 / pc.lambda_
-    return LinearCoefficients(
+    paper = LinearCoefficients(
         rolling_radius=r0,
         contact_half_distance=a0,
         cone_angle=g0,
@@ -225,11 +223,62 @@ def linear_coefficients(params: Params, kinematics: Kinematics | str) -> LinearC
         lateral_creep_factor=pc.S0,
         lateral_stiffness_factor=pc.C0,
         yaw_stiffness_factor=pc.b0 * (g0 + a0 * kappa) / denom,
-        longitudinal_creepage_factor=factor,
+        longitudinal_creepage_factor=1.0 + r0 * kappa,  # (r0 + r_r) / r_r, eq 78
         spin_creepage=g0 * (1.0 / r0 + kappa),
         spin_per_lateral=-kappa * pc.A0,
         shift_per_yaw=r0 * (g0 + a0 * kappa) / denom,
-        kinematics=kin,
+        kinematics=Kinematics.PAPER,
+    )
+    if kin is Kinematics.PAPER:
+        return paper
+    return _exact_coefficients(params, paper)
+
+
+def consistent_height_creepage_factor(params: Params) -> float:
+    """F with the contact height consistent with the roll (module docstring), closed form:
+    ``1 + r0 kappa A0 R_R gamma0 / lambda`` [-] (the exact search's value to first order)."""
+    from wheelset_mj.geometry import paper_coefficients
+
+    pc = paper_coefficients(params)
+    ws = params.wheelset
+    return 1.0 + ws.rolling_radius * params.support_curvature * pc.A0 * (
+        params.support.profile_radius * ws.cone_angle
+    ) / pc.lambda_
+
+
+def _exact_coefficients(params: Params, paper: LinearCoefficients) -> LinearCoefficients:
+    from wheelset_mj.geometry import (
+        MODEL_EXACT,
+        constrained_pose,
+        effective_coefficients,
+        pack_geometry,
+        pose_contacts,
+    )
+    from wheelset_mj.geometry_exact import OUT_SPIN
+
+    gp = pack_geometry(params)
+    eff = effective_coefficients(gp, MODEL_EXACT)
+    centred = pose_contacts(gp, 0.0, 0.0, speed=1.0, model=MODEL_EXACT)
+    h = 1e-4  # [m]: spin is linear in v to O(h / a0) ~ 1e-4
+    spins = []
+    for v in (h, -h):
+        w, phi = constrained_pose(gp, v, 0.0, 0.0, MODEL_EXACT)
+        out = pose_contacts(gp, v, 0.0, 0.0, w, phi, 1.0, MODEL_EXACT)
+        spins.append(0.5 * (out[0, OUT_SPIN] + out[1, OUT_SPIN]))
+    lam = float(eff.lambda_)
+    return replace(
+        paper,
+        roll_per_lateral=float(eff.A0),
+        conicity=lam,
+        lateral_stiffness_factor=float(eff.C0),
+        yaw_stiffness_factor=float(eff.D0),
+        longitudinal_creepage_factor=float(eff.longitudinal_creepage_per_v)
+        * paper.rolling_radius
+        / lam,
+        spin_creepage=float(centred[0, OUT_SPIN]),
+        spin_per_lateral=float((spins[0] - spins[1]) / (2.0 * h)),
+        shift_per_yaw=-float(eff.shift_per_yaw),
+        kinematics=Kinematics.EXACT,
     )
 
 

@@ -25,9 +25,10 @@ Central differences of Q give K = -dQ/dq and D(V) = -dQ/dq', split by origin int
 
 Providers: ``PaperContacts`` uses the paper's closed-form contact locations (eqs 7, 10, 11, 24
 (ERRATA), 25) with the support point at the paper's roller radius ``r_r + r0 - r_j`` (eq A3.24)
-for ``Kinematics.PAPER`` or at the true contact point (consistent with the roll) for
-``Kinematics.EXACT``. Frames: project frame (x forward, y left, z up), see
-``stability_closed_form``.
+(``Kinematics.PAPER``; with ``Kinematics.EXACT`` it puts the support point at the wheel's contact
+point instead: the consistent-height closed form); ``ExactContacts`` uses the exact contact
+search on its constraint manifold (the default for ``Kinematics.EXACT``). Frames: project frame
+(x forward, y left, z up), see ``stability_closed_form``.
 """
 
 from __future__ import annotations
@@ -47,6 +48,7 @@ from wheelset_mj.support import Support, support_from_params
 __all__ = [
     "ContactPose",
     "ContactProvider",
+    "ExactContacts",
     "PaperContacts",
     "generalized_forces",
     "numerical_model",
@@ -162,6 +164,52 @@ class PaperContacts:
         )
 
 
+class ExactContacts:
+    """Contacts from the exact contact search on its constraint manifold
+    (``wheelset_mj.geometry.constrained_pose`` and ``pose_contacts``, MODEL_EXACT): the wheel
+    point P, the common normal n and the support point Q = P (zero gap). The twist uses the
+    manifold's A0 (d phi / dv at the centre; phi is even in psi by fore-aft symmetry) and
+    ``w = C0 v^2/2 - D0 psi^2/2`` with the manifold's C0, D0 (second order in the twist).
+    """
+
+    def __init__(self, params: Params) -> None:
+        from wheelset_mj.geometry import effective_coefficients, pack_geometry
+
+        self._gp = pack_geometry(params)
+        self._eff = effective_coefficients(self._gp)
+        self._cache: dict[tuple[float, float], ContactPose] = {}
+
+    def pose(self, lateral: float, yaw: float) -> ContactPose:
+        """The exact constrained pose at (v, psi), u = 0."""
+        key = (lateral, yaw)
+        if key in self._cache:
+            return self._cache[key]
+        from wheelset_mj.geometry import (
+            MODEL_EXACT,
+            constrained_pose,
+            pose_contacts,
+            rotation_from_angles,
+        )
+        from wheelset_mj.geometry_exact import OUT_N, OUT_P, OUT_Q
+
+        w, phi = constrained_pose(self._gp, lateral, yaw, 0.0, MODEL_EXACT)
+        out = pose_contacts(self._gp, lateral, yaw, 0.0, w, phi, 1.0, MODEL_EXACT)
+        centre = np.array([0.0, lateral, w])
+        eff = self._eff
+        pose = ContactPose(
+            roll=phi,
+            height=w,
+            roll_rate_per_lateral=float(eff.A0),
+            height_gradient=(float(eff.C0) * lateral, -float(eff.D0) * yaw),
+            rotation=rotation_from_angles(phi, yaw),
+            wheel_points=(out[0, OUT_P : OUT_P + 3] - centre, out[1, OUT_P : OUT_P + 3] - centre),
+            normals=(out[0, OUT_N : OUT_N + 3].copy(), out[1, OUT_N : OUT_N + 3].copy()),
+            support_points=(out[0, OUT_Q : OUT_Q + 3].copy(), out[1, OUT_Q : OUT_Q + 3].copy()),
+        )
+        self._cache[key] = pose
+        return pose
+
+
 @dataclass(frozen=True)
 class GeneralizedForces:
     """Generalised forces on (v, psi) [N, N m] split by origin."""
@@ -257,10 +305,16 @@ def numerical_model(
     Central differences with ``step`` [m, rad] on (v, psi) and ``step * V`` [m/s, rad/s] on the
     rates. Returns a ``LinearModel`` with C = V * (creep damping at V), G = (gyroscopic damping at
     V) / V, K from the creep and normal-load forces plus the suspension, and the mass matrix
-    ``A^T M A`` at the centred pose. ``provider`` defaults to ``PaperContacts``.
+    ``A^T M A`` at the centred pose. ``provider`` defaults to ``PaperContacts`` for
+    ``Kinematics.PAPER`` and ``ExactContacts`` for ``Kinematics.EXACT``.
     """
     kin = kinematics if isinstance(kinematics, Kinematics) else Kinematics(str(kinematics))
-    prov = PaperContacts(params, kin) if provider is None else provider
+    if provider is not None:
+        prov = provider
+    elif kin is Kinematics.EXACT:
+        prov = ExactContacts(params)
+    else:
+        prov = PaperContacts(params, kin)
     sup = support_from_params(params)
     ws, sus = params.wheelset, params.suspension
     jac = {name: np.zeros((2, 4)) for name in ("creep", "normal_load", "gyroscopic")}

@@ -1,0 +1,63 @@
+"""``wheelset-mj simulate`` through a real subprocess: summary, errors, Ctrl-C."""
+
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+CLI = [sys.executable, "-m", "wheelset_mj.cli", "simulate"]
+
+
+def run(*args, cwd=None):
+    return subprocess.run([*CLI, *args], capture_output=True, text=True, cwd=cwd)
+
+
+def test_json_summary_has_the_documented_keys(tmp_path):
+    out = run("--support", "rollers", "--speed", "30", "--duration", "0.2",
+              "--initial-lateral", "0.0005", "--csv", str(tmp_path / "r.csv"), "--json")
+    assert out.returncode == 0, out.stderr
+    s = json.loads(out.stdout)
+    for key in ("status", "duration", "steps", "wall_time", "steps_per_second",
+                "real_time_factor", "normal_force_mean", "lateral_amplitude",
+                "dominant_frequency", "paths"):
+        assert key in s
+    assert s["status"] == "completed" and s["steps"] == 400
+    assert len(s["normal_force_mean"]) == 2
+    assert (tmp_path / "r.csv").is_file() and s["paths"]["csv"].endswith("r.csv")
+
+
+def test_unknown_scenario_key_is_named(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("speed = 30.0\nduraton = 2.0\n")
+    out = run(str(bad))
+    assert out.returncode == 2
+    assert "unknown scenario key 'duraton'" in out.stderr and "duration" in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1
+
+
+def test_unstable_dt_names_dt_and_the_limit():
+    out = run("--dt", "0.01", "--duration", "0.1")
+    assert out.returncode == 2
+    assert "dt = 0.01 s cannot be stable" in out.stderr and "largest stable step" in out.stderr
+
+
+def test_negative_speed_is_refused():
+    out = run("--speed", "-3")
+    assert out.returncode == 2 and "speed" in out.stderr and "> 0" in out.stderr
+
+
+def test_sigint_leaves_csv_and_interrupted_status(tmp_path):
+    csv = tmp_path / "long.csv"
+    proc = subprocess.Popen([*CLI, "--duration", "500", "--csv", str(csv), "--json"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(5.0)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    summary = json.loads(stdout)
+    assert summary["status"] == "interrupted", stderr
+    data = np.loadtxt(csv, delimiter=",", skiprows=1)
+    assert 10 < data.shape[0] < 500 * 1000
+    assert data[-1, 0] == summary["duration"] or abs(data[-1, 0] - summary["duration"]) < 1e-9
