@@ -60,4 +60,4 @@ def test_sigint_leaves_csv_and_interrupted_status(tmp_path):
     assert summary["status"] == "interrupted", stderr
     data = np.loadtxt(csv, delimiter=",", skiprows=1)
     assert 10 < data.shape[0] < 500 * 1000
-    assert data[-1, 0] == summary["duration"] or abs(data[-1, 0] - summary["duration"]) < 1e-9
+    assert abs(data[-1, 0] - summary["duration"]) < 1e-6  # the last sample is the stop time

@@ -18,9 +18,11 @@ What is logged (timeline ``sim_time``, a duration in seconds; SI units everywher
   bars and the sleepers translate at -V (wrapped every sleeper spacing); on rollers the two
   crowned rollers (radius r_r, crown R_R, axis along y at z = -r0 - r_r) turn at
   Omega_r = -V / r_r about +y. Per wheel: the contact point, the contact force on the wheel as an
-  arrow (``force_scale``, default 1 mm per kN) and the contact ellipse (semi-axes a along the
-  rolling direction and b across it, in the tangent plane at the contact point, drawn magnified
-  ``ellipse_scale`` times, default 5).
+  arrow (``force_scale``, default 5 mm per kN: the static load of the reference wheelset, 7.9
+  kN per wheel, is a 4 cm arrow) and the contact ellipse (semi-axes a along the rolling
+  direction and b across it, in the tangent plane at the contact point, drawn magnified
+  ``ellipse_scale`` times, default 10, and lifted 2 mm along the normal). The wheel webs are
+  open between five spokes so that these stay visible under the treads.
 - ``series/...``: lateral displacement v, yaw psi and roll phi; per wheel (instance 0 the right
   wheel, 1 the left) N, Tx, Ty, Mz, the creepages vx, vy, phi_s and the adhesion fraction.
   They are buffered by the simulation itself (``sim.samples``) and sent with
@@ -88,6 +90,8 @@ if TYPE_CHECKING:
     from wheelset_mj.simulation import Result, Simulation
 
 __all__ = [
+    "ELLIPSE_SCALE",
+    "FORCE_SCALE",
     "TIMELINE",
     "Recorder",
     "default_blueprint",
@@ -110,6 +114,8 @@ SLEEPER_SPACING = 0.6
 SLEEPER_HALF = (0.13, 1.25, 0.1)
 ROLLER_WIDTH = 0.14
 SHAFT_RADIUS = 0.1
+FORCE_SCALE = 5e-6  # default arrow length per newton [m/N]: 5 mm per kN
+ELLIPSE_SCALE = 10.0  # default magnification of the drawn contact ellipses [-]
 PATCH_PIXELS = 96
 PATCH_MARGIN = 1.08
 
@@ -287,7 +293,7 @@ def wheelset_mesh(params: Params, segments: int = 90) -> rr.Mesh3D:
     s_out, s_in = a0 + 0.5 * TREAD_WIDTH, a0 - 0.5 * TREAD_WIDTH
     r_out, r_in = r0 + g0 * (a0 - s_out), r0 + g0 * (a0 - s_in)
     r_fl, s_fl = r_in + FLANGE_HEIGHT, s_in - FLANGE_WIDTH
-    r_hub, r_rim = 0.16, r_out - 0.05
+    r_hub, r_rim = 0.16, r_out - 0.022
     tread: Color = (90, 90, 100, 255)
     rim: Color = (150, 150, 160, 255)
     spoke: Color = (225, 90, 40, 255)
@@ -389,13 +395,13 @@ def patch_images(
 # Blueprint
 
 
-def default_blueprint(params: Params, force_scale: float = 5e-6,
-                      ellipse_scale: float = 10.0) -> rrb.Blueprint:
+def default_blueprint(params: Params, force_scale: float = FORCE_SCALE,
+                      ellipse_scale: float = ELLIPSE_SCALE) -> rrb.Blueprint:
     """The 3D view large on the left with the four patch images under it; on the right the
     time-series plots (pose; normal forces; creep forces; creepages; adhesion fraction)."""
     rollers = params.support.kind is SupportKind.ROLLERS
     target = (0.0, 0.25, -0.7) if rollers else (0.0, 0.25, -0.35)
-    eye = (2.6, 3.0, 0.3) if rollers else (1.7, 2.2, 0.15)
+    eye = (2.4, 3.0, 0.9) if rollers else (1.6, 2.3, 0.7)
     scene = rrb.Spatial3DView(
         origin="scene",
         name=(
@@ -457,8 +463,8 @@ class Recorder:
                     is what a kill -9 loses, at most one chunk; a Ctrl-C loses nothing
     serve           also serve the web viewer on 127.0.0.1 (see ``viewer_url``; ``close()``)
     application_id  rerun application id
-    force_scale     arrow length per newton [m/N], default 1e-6 (1 mm per kN)
-    ellipse_scale   magnification of the drawn contact ellipses [-], default 5
+    force_scale     arrow length per newton [m/N], default 5e-6 (5 mm per kN)
+    ellipse_scale   magnification of the drawn contact ellipses [-], default 10
     patch_grid      FASTSIM grid (nx, ny) for the patch images
     grpc_port, web_port  ports for ``serve`` (0 = a free one)
     """
@@ -471,8 +477,8 @@ class Recorder:
         chunk_samples: int = 500,
         serve: bool = False,
         application_id: str = "wheelset_mj",
-        force_scale: float = 5e-6,
-        ellipse_scale: float = 10.0,
+        force_scale: float = FORCE_SCALE,
+        ellipse_scale: float = ELLIPSE_SCALE,
         patch_grid: tuple[int, int] = (32, 32),
         grpc_port: int = 0,
         web_port: int = 0,
@@ -713,9 +719,10 @@ class Recorder:
         t1, t2 = contact_frames(normal, np.repeat(q[:, Dof.YAW], 2))
         quat = _frame_quaternions(t1, t2, normal)
         s = self.ellipse_scale
-        half = np.stack([s * a, s * b, np.full_like(a, 1e-4)], -1)
+        half = np.stack([s * a, s * b, np.full_like(a, 5e-4)], -1)
         rec.send_columns("scene/contacts/ellipses", idx, rr.Ellipsoids3D.columns(
-            centers=points + 1e-3 * normal, half_sizes=half, quaternions=quat).partition(lengths))
+            centers=points + 2e-3 * normal,  # lifted 2 mm above the tread to stay visible
+            half_sizes=half, quaternions=quat).partition(lengths))
 
     def _patch_due(self, t: float) -> bool:
         """True at the first sample at or after each multiple of 1 / patch_rate (to 1e-6 of a
@@ -778,8 +785,8 @@ def record_result(
     patch_rate: float = 10.0,
     chunk_samples: int = 500,
     application_id: str = "wheelset_mj",
-    force_scale: float = 5e-6,
-    ellipse_scale: float = 10.0,
+    force_scale: float = FORCE_SCALE,
+    ellipse_scale: float = ELLIPSE_SCALE,
 ) -> Path:
     """Write a finished ``Result`` to ``path`` with the same layout as ``Recorder``; returns it.
 

@@ -137,7 +137,7 @@ class Result:
         path = Path(path)
         cols = self.columns()
         data = np.column_stack(list(cols.values())) if self.time.size else np.empty((0, len(cols)))
-        np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.10g")
+        np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.12g")
         return path
 
 

@@ -45,6 +45,8 @@ from wheelset_mj.forces import (  # noqa: E402
 from wheelset_mj.model import Dof  # noqa: E402
 from wheelset_mj.params import SupportKind, reference_params  # noqa: E402
 from wheelset_mj.recorder import (  # noqa: E402
+    ELLIPSE_SCALE,
+    FORCE_SCALE,
     TIMELINE,
     Recorder,
     contact_frames,
@@ -244,7 +246,7 @@ def test_logged_series_equal_samples_at_several_times(tmp_path: Path) -> None:
     for k in checks:
         assert _at(t_lat, v_lat, s.time[k]) == [s.qpos[k, Dof.LATERAL]]
     for entity, col in (("/series/normal_force", OUT_N), ("/series/creep_force/y", OUT_TY),
-                        ("/series/creepage/spin", OUT_SPIN), ("/series/adhesion", OUT_ADHESION)):
+                        ("/series/spin_creepage", OUT_SPIN), ("/series/adhesion", OUT_ADHESION)):
         tt, vv = _series(chunks, entity, "Scalars:scalars")
         assert tt.size == n
         for k in checks:
@@ -258,13 +260,14 @@ def test_logged_series_equal_samples_at_several_times(tmp_path: Path) -> None:
         np.testing.assert_allclose(np.array(_at(tt, vv, s.time[k])),
                                    s.wheels[k, :, OUT_PX:OUT_PX + 3], atol=1e-6)
     tt, vv = _series(chunks, "/scene/contacts/forces", "Arrows3D:vectors")
-    for k in checks:  # 1 mm per kN
+    for k in checks:  # FORCE_SCALE metres per newton
         np.testing.assert_allclose(np.array(_at(tt, vv, s.time[k])),
-                                   1e-6 * s.wheels[k, :, OUT_FX:OUT_FX + 3], rtol=1e-6)
+                                   FORCE_SCALE * s.wheels[k, :, OUT_FX:OUT_FX + 3], rtol=1e-6)
     tt, vv = _series(chunks, "/scene/contacts/ellipses", "Ellipsoids3D:half_sizes")
-    for k in checks:  # drawn x5
+    for k in checks:  # drawn ELLIPSE_SCALE times
         got = np.array(_at(tt, vv, s.time[k]))
-        np.testing.assert_allclose(got[:, :2], 5 * s.wheels[k, :, [OUT_A, OUT_B]].T, rtol=1e-6)
+        np.testing.assert_allclose(got[:, :2], ELLIPSE_SCALE * s.wheels[k, :, [OUT_A, OUT_B]].T,
+                                   rtol=1e-6)
 
 
 def test_patch_images_at_patch_rate(tmp_path: Path) -> None:
