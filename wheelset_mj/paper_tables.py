@@ -184,7 +184,8 @@ def tables_markdown(tables: list[PaperTable]) -> str:
         line = f"Normal load per wheel N = {t.normal_load:.1f} N"
         if t.friction_coefficient is not None:
             line += (
-                f"; vx = vy = {TABLES_CREEPAGE:g}, spin = gamma0 (1/r0 + 1/r_r); "
+                f"; vx = vy = {TABLES_CREEPAGE:g}, "
+                "spin = gamma0 (1/r0 + 1/r_r) (gamma0/r0 on track); "
                 f"friction coefficient mu = {t.friction_coefficient:g} (fitted, not in the paper)"
             )
         out += [line + ".", ""]

@@ -375,3 +375,91 @@ def test_bad_arguments_are_refused(tmp_path: Path) -> None:
         Recorder(tmp_path / "x.rrd", chunk_samples=0)
     with pytest.raises(ValueError, match="patch_rate"):
         Recorder(tmp_path / "x.rrd", patch_rate=-1.0)
+
+
+# ---------------------------------------------------------------------------------------------
+# End to end with the real simulation (short runs)
+
+
+def _simulation(support: str = "track") -> Any:
+    from wheelset_mj.simulation import Simulation
+
+    return Simulation(reference_params().with_support(support), speed=SPEED)
+
+
+@pytest.mark.parametrize("support", ["track", "rollers"])
+def test_real_run_recording_equals_result(tmp_path: Path, support: str) -> None:
+    """A 0.5 s run from v0 = 1 mm with a Recorder (chunks of 100 samples): the logged lateral,
+    yaw, N, Tx, vy and adhesion series equal the Result's at several times, bit for bit, and
+    the last logged wheelset rotation equals MuJoCo's body quaternion at the end of the run."""
+    sim = _simulation(support)
+    path = tmp_path / f"{support}.rrd"
+    result = sim.run(0.5, initial_lateral=1e-3, observers=(Recorder(path, chunk_samples=100),))
+    assert result.status.value == "completed"
+    chunks = _read(path)
+    n = result.time.size
+    checks = [0, 1, 99, 100, n // 2, n - 1]
+    for entity, series in (("/series/pose/lateral", result.lateral),
+                           ("/series/pose/yaw", result.yaw)):
+        tt, vv = _series(chunks, entity, "Scalars:scalars")
+        assert tt.size == n
+        for k in checks:
+            assert _at(tt, vv, result.time[k]) == [series[k]], entity
+    for entity, name in (("/series/normal_force", "normal_force"),
+                         ("/series/creep_force/x", "creep_force_x"),
+                         ("/series/creepage/y", "creepage_y"),
+                         ("/series/adhesion", "adhesion_fraction")):
+        tt, vv = _series(chunks, entity, "Scalars:scalars")
+        assert tt.size == n
+        for k in checks:
+            assert _at(tt, vv, result.time[k]) == list(result.wheels[name][k]), entity
+    tt, vv = _series(chunks, "/scene/wheelset", "Transform3D:quaternion")
+    x, y, z, w = _at(tt, vv, result.time[-1])[0]
+    import mujoco
+
+    # mj_step leaves xquat one step behind qpos (forward, then integrate): recompute it.
+    np.testing.assert_array_equal(sim.data.qpos[:6], sim.samples.qpos[n - 1])
+    mujoco.mj_kinematics(sim.model, sim.data)
+    body = sim.data.xquat[sim.built.wheelset_body]  # MuJoCo (w, x, y, z)
+    logged = np.array([w, x, y, z])
+    assert min(np.abs(logged - body).max(), np.abs(logged + body).max()) < 1e-6
+
+
+def test_real_run_stopped_by_observer_keeps_data_to_stop(tmp_path: Path) -> None:
+    """An observer calling sim.stop() at sample 333 ends the run as "interrupted"; the recording
+    holds exactly the Result's samples (0..333) and the status."""
+
+    class Stopper:
+        def start(self, sim: Any) -> None:
+            pass
+
+        def sample(self, sim: Any, index: int) -> None:
+            if index == 333:
+                sim.stop()
+
+        def finish(self, sim: Any, result: Any) -> None:
+            pass
+
+    sim = _simulation()
+    path = tmp_path / "stopped.rrd"
+    result = sim.run(1.0, initial_lateral=1e-3,
+                     observers=(Recorder(path, chunk_samples=250), Stopper()))
+    assert result.status.value == "interrupted"
+    assert result.time.size == 334
+    chunks = _read(path)
+    tt, vv = _series(chunks, "/series/pose/lateral", "Scalars:scalars")
+    np.testing.assert_array_equal(tt, np.round(result.time * 1e9) * 1e-9)
+    assert vv[-1] == [result.lateral[-1]]
+    _, status = _series(chunks, "/status", "TextDocument:text")
+    assert "interrupted" in str(status[-1])
+
+
+def test_real_result_recorded_after_the_fact(tmp_path: Path) -> None:
+    """record_result on a real Result gives the same normal-force series as the Result."""
+    sim = _simulation()
+    result = sim.run(0.2, initial_lateral=1e-3)
+    path = record_result(result, tmp_path / "after.rrd", sim.params)
+    tt, vv = _series(_read(path), "/series/normal_force", "Scalars:scalars")
+    assert tt.size == result.time.size
+    for k in (0, 50, result.time.size - 1):
+        assert _at(tt, vv, result.time[k]) == list(result.wheels["normal_force"][k])
