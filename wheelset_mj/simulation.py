@@ -10,8 +10,8 @@ integrator, so the time step is bounded (``wheelset_mj.timestep``).
 
 A run stops early with a status that says why and keeps every sample up to then:
 ``diverged`` (non-finite or runaway state: pose rates beyond 100 m/s or rad/s, the wheelset
-more than 1 cm off its vertical position or rolled more than 0.1 rad), ``derailed`` (|v| beyond
-``flange.derailment_displacement``), ``interrupted`` (Ctrl-C, or ``stop()`` from a hook).
+more than 1 cm off its vertical position or rolled more than 0.1 rad), ``derailed`` (|v| or |u|
+beyond ``flange.derailment_displacement``), ``interrupted`` (Ctrl-C, or ``stop()`` from a hook).
 """
 
 from __future__ import annotations
@@ -317,6 +317,15 @@ class Simulation:
             return (
                 RunStatus.DIVERGED,
                 f"pose rate exceeded {RUNAWAY_VELOCITY:g} at t = {d.time:.6g} s",
+            )
+        longitudinal = float(d.qpos[Dof.LONGITUDINAL])
+        if abs(longitudinal) > derail:
+            return (
+                RunStatus.DERAILED,
+                f"|longitudinal| = {abs(longitudinal):.4g} m exceeded "
+                f"flange.derailment_displacement = {derail:g} m at t = {d.time:.6g} s "
+                "(the wheelset rolled off its nominal position; on rollers it is only held "
+                "longitudinally by the suspension)",
             )
         vertical, roll = float(d.qpos[Dof.VERTICAL]), float(d.qpos[Dof.ROLL])
         if abs(vertical) > RUNAWAY_VERTICAL or abs(roll) > RUNAWAY_ROLL:

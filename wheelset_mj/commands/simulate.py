@@ -18,6 +18,7 @@ from wheelset_mj.scenario import (
     load_scenario,
     validate_scenario,
 )
+from wheelset_mj.signals import dominant_frequency
 
 
 def register(sub: Any, parent: argparse.ArgumentParser) -> None:
@@ -63,20 +64,6 @@ def resolve_scenario(args: argparse.Namespace) -> Scenario:
         flange=False if args.no_flange else None,
         outputs=outputs,
     )
-
-
-def dominant_frequency(time: np.ndarray, signal: np.ndarray) -> float | None:
-    """Frequency [Hz] of the largest spectral peak of ``signal`` (mean removed), or None."""
-    if time.size < 8:
-        return None
-    centred = signal - signal.mean()
-    if not np.any(centred):
-        return None
-    dt = float(time[1] - time[0])
-    n_fft = 1 << (4 * time.size - 1).bit_length()  # zero-padded for a finer peak
-    spectrum = np.abs(np.fft.rfft(centred * np.hanning(time.size), n=n_fft))
-    freqs = np.fft.rfftfreq(n_fft, dt)
-    return float(freqs[1 + int(np.argmax(spectrum[1:]))])
 
 
 def summary(result: Any, paths: dict[str, str]) -> dict[str, Any]:
