@@ -318,7 +318,7 @@ class Simulation:
                 RunStatus.DIVERGED,
                 f"pose rate exceeded {RUNAWAY_VELOCITY:g} at t = {d.time:.6g} s",
             )
-        longitudinal = float(d.qpos[Dof.LONGITUDINAL])
+        longitudinal = float(d.qpos[Dof.LONGITUDINAL]) - self.frame_speed * d.time
         if abs(longitudinal) > derail:
             return (
                 RunStatus.DERAILED,
