@@ -60,6 +60,7 @@ from wheelset_mj.geometry_exact import OUT_TX as GEO_TX
 from wheelset_mj.geometry_exact import OUT_TY as GEO_TY
 from wheelset_mj.geometry_exact import OUT_VX as GEO_VX
 from wheelset_mj.geometry_exact import OUT_VY as GEO_VY
+from wheelset_mj.kinematics import relative_velocity_nb, relative_velocity_reference
 from wheelset_mj.params import Params
 
 __all__ = ["GeometryModel", "CreepModel"]
@@ -209,15 +210,10 @@ def _contact_law_nb(geo, geometry, contact, centre, linvel, angvel, row):  # typ
     nx, ny, nz = geo[GEO_N], geo[GEO_N + 1], geo[GEO_N + 2]
     normal = 0.0
     if n_el > 0.0:
-        rx = geo[GEO_P] - centre[0]
-        ry = geo[GEO_P + 1] - centre[1]
-        rz = geo[GEO_P + 2] - centre[2]
-        vwx = linvel[0] + angvel[1] * rz - angvel[2] * ry
-        vwy = linvel[1] + angvel[2] * rx - angvel[0] * rz
-        vwz = linvel[2] + angvel[0] * ry - angvel[1] * rx
-        speed = contact[CONTACT_SPEED]
-        vsx, vsz = _support_velocity(geometry, speed, geo[GEO_Q], geo[GEO_Q + 2])
-        approach_rate = -((vwx - vsx) * nx + vwy * ny + (vwz - vsz) * nz)
+        dvx, dvy, dvz = relative_velocity_nb(
+            centre, linvel, angvel, geometry, contact[CONTACT_SPEED], geo
+        )
+        approach_rate = -(dvx * nx + dvy * ny + dvz * nz)
         damping = contact[CONTACT_DAMPING] * math.sqrt(stiffness)
         normal = max(0.0, n_el + damping * approach_rate)
     tx = ty = mz = adhesion = a = b = 0.0
@@ -246,17 +242,6 @@ def _contact_law_nb(geo, geometry, contact, centre, linvel, angvel, row):  # typ
     row[OUT_A] = a
     row[OUT_B] = b
     row[OUT_ADHESION] = adhesion
-
-
-@njit(cache=True)
-def _support_velocity(geometry, speed, q_x, q_z):  # type: ignore[no-untyped-def]
-    """(x, z) velocity [m/s] of the support's material point at Q = (q_x, ., q_z), track frame.
-
-    A roller turning at -V kappa about its axis at z = -r0 - r_r moves at
-    ``(-V (1 + kappa h), V kappa x)`` with ``h = q_z + r0``; kappa = 0 gives the rail's -V.
-    """
-    kappa = geometry[G_KAPPA]
-    return -speed * (1.0 + kappa * (q_z + geometry[G_R0])), speed * kappa * q_x
 
 
 @njit(cache=True)
@@ -377,12 +362,11 @@ def wheel_forces_reference(
         n_el, stiffness = hertz_normal_force(-float(geo[GEO_GAP]), float(contact[CONTACT_K]))
         normal = 0.0
         if n_el > 0.0:
-            v_wheel = linvel + np.cross(angvel, p - centre)
-            kappa = float(geometry[G_KAPPA])
-            v_support = np.array(
-                [-speed * (1.0 + kappa * (q[2] + geometry[G_R0])), 0.0, speed * kappa * q[0]]
+            dv = relative_velocity_reference(
+                centre, linvel, angvel, p, q, float(geometry[G_KAPPA]), float(geometry[G_R0]),
+                speed,
             )
-            approach_rate = -float(np.dot(v_wheel - v_support, n))
+            approach_rate = -float(np.dot(dv, n))
             damping = float(contact[CONTACT_DAMPING]) * math.sqrt(stiffness)
             normal = max(0.0, n_el + damping * approach_rate)
         tx = ty = mz = adhesion = a = b = 0.0

@@ -41,17 +41,13 @@ from wheelset_mj.params import Params
 
 
 @njit(cache=True)
-def creepage_kernel(centre, linvel, angvel, gp, speed, out):  # type: ignore[no-untyped-def]
-    """Exact creepages from the two material-point velocities; fills OUT_VX, OUT_VY, OUT_SPIN.
+def relative_velocity_nb(centre, linvel, angvel, gp, speed, out):  # type: ignore[no-untyped-def]
+    """Velocity of the wheel's material point at P minus the support's at Q, world [m/s].
 
-    ``centre`` (3,) wheelset centre [m], ``linvel`` (3,) its velocity [m/s], ``angvel`` (3,)
-    the wheelset angular velocity [rad/s], all world (track frame); ``gp`` packed geometry (for
-    r0 and kappa); ``speed`` V [m/s] > 0; ``out`` a per-wheel array whose contact point P, support
-    point Q, normal and tangents are already filled (``exact_search`` or the paper model).
-    The wheel's material point is P (on the wheel's surface), the support's is Q (on the
-    support's surface), so a centred pose with penetration still gives pure rolling.
-    Support velocity at Q: ``omega_s x (Q - axis)`` with ``omega_s = (0, -V kappa, 0)``, i.e.
-    ``(-V (1 + kappa h), 0, V kappa x)`` with ``h = Q_z + r0`` (finite at kappa = 0).
+    ``out`` is a per-wheel geometry array with P and Q filled. Wheel: ``v + omega x (P - c)``.
+    Support at Q: ``omega_s x (Q - axis)`` with ``omega_s = (0, -V kappa, 0)``, i.e.
+    ``(-V (1 + kappa h), 0, V kappa x)`` with ``h = Q_z + r0`` (finite at kappa = 0: a rail
+    translating at -V). Shared by the creepages and the normal approach rate.
     """
     kappa = gp[G_KAPPA]
     rx = out[OUT_P] - centre[0]
@@ -61,13 +57,29 @@ def creepage_kernel(centre, linvel, angvel, gp, speed, out):  # type: ignore[no-
     vwy = linvel[1] + angvel[2] * rx - angvel[0] * rz
     vwz = linvel[2] + angvel[0] * ry - angvel[1] * rx
     h = out[OUT_Q + 2] + gp[G_R0]
-    vsx = -speed * (1.0 + kappa * h)
-    vsz = speed * kappa * out[OUT_Q]
-    dvx = vwx - vsx
-    dvy = vwy
-    dvz = vwz - vsz
-    out[OUT_VX] = (dvx * out[OUT_TX] + dvy * out[OUT_TX + 1] + dvz * out[OUT_TX + 2]) / speed
-    out[OUT_VY] = (dvx * out[OUT_TY] + dvy * out[OUT_TY + 1] + dvz * out[OUT_TY + 2]) / speed
+    return vwx + speed * (1.0 + kappa * h), vwy, vwz - speed * kappa * out[OUT_Q]
+
+
+@njit(cache=True)
+def creepage_kernel(centre, linvel, angvel, gp, speed, out):  # type: ignore[no-untyped-def]
+    """Exact creepages from the two material-point velocities; fills OUT_VX, OUT_VY, OUT_SPIN.
+
+    ``centre`` (3,) wheelset centre [m], ``linvel`` (3,) its velocity [m/s], ``angvel`` (3,)
+    the wheelset angular velocity [rad/s], all world (track frame); ``gp`` packed geometry (for
+    r0 and kappa); ``speed`` V [m/s] > 0; ``out`` a per-wheel array whose contact point P, support
+    point Q, normal and tangents are already filled (``exact_search`` or the paper model).
+    The wheel's material point is P (on the wheel's surface), the support's is Q (on the
+    support's surface), so a centred pose with penetration still gives pure rolling; their
+    velocity difference is ``relative_velocity_nb``. The support turns at (0, -V kappa, 0).
+    """
+    kappa = gp[G_KAPPA]
+    dvx, dvy, dvz = relative_velocity_nb(centre, linvel, angvel, gp, speed, out)
+    out[OUT_VX] = (
+        dvx * out[OUT_TX] + dvy * out[OUT_TX + 1] + dvz * out[OUT_TX + 2]
+    ) / speed
+    out[OUT_VY] = (
+        dvx * out[OUT_TY] + dvy * out[OUT_TY + 1] + dvz * out[OUT_TY + 2]
+    ) / speed
     out[OUT_SPIN] = (
         angvel[0] * out[OUT_N]
         + (angvel[1] + speed * kappa) * out[OUT_N + 1]
@@ -96,16 +108,33 @@ def creepage_reference(
     n = np.asarray(normal, dtype=float)
     t_x = np.asarray(tangent_x, dtype=float)
     t_y = np.cross(n, t_x)
-    v_wheel = np.asarray(linvel) + np.cross(angvel, np.asarray(point_wheel) - np.asarray(centre))
+    dv = relative_velocity_reference(
+        centre, linvel, angvel, point_wheel, point_support, curvature, rolling_radius, speed
+    )
     omega_s = np.array([0.0, -speed * curvature, 0.0])
+    spin = float((np.asarray(angvel) - omega_s) @ n) / speed
+    return float(dv @ t_x) / speed, float(dv @ t_y) / speed, spin
+
+
+def relative_velocity_reference(
+    centre: np.ndarray,
+    linvel: np.ndarray,
+    angvel: np.ndarray,
+    point_wheel: np.ndarray,
+    point_support: np.ndarray,
+    curvature: float,
+    rolling_radius: float,
+    speed: float,
+) -> np.ndarray:
+    """Reference twin of ``relative_velocity_nb``: v_wheel(P) - v_support(Q), world [m/s]."""
+    v_wheel = np.asarray(linvel) + np.cross(angvel, np.asarray(point_wheel) - np.asarray(centre))
     if curvature == 0.0:
         v_support = np.array([-speed, 0.0, 0.0])
     else:
+        omega_s = np.array([0.0, -speed * curvature, 0.0])
         axis_point = np.array([0.0, point_support[1], -rolling_radius - 1.0 / curvature])
         v_support = np.cross(omega_s, np.asarray(point_support) - axis_point)
-    dv = v_wheel - v_support
-    spin = float((np.asarray(angvel) - omega_s) @ n) / speed
-    return float(dv @ t_x) / speed, float(dv @ t_y) / speed, spin
+    return np.asarray(v_wheel - v_support, dtype=float)
 
 
 @dataclass(frozen=True)
