@@ -3,6 +3,8 @@
 coefficients, and for the numerical model the central-difference linearisation) + the sweep
 (1 to 400 m/s in 5 m/s steps) + brentq. Reference parameters with the paper's bogie load, so
 that a crossing lies in range. Median of repeated runs, after one warm-up (numba caches).
+``full-order`` (the simulation's elastic force model, re-linearised at every speed) is timed
+against the numerical target too.
 
 Usage: python scripts/bench_stability.py [--repeat N]
 """
@@ -35,7 +37,9 @@ def main() -> None:
     for support in ("track", "rollers"):
         params = base.with_support(support)
         for kinematics in ("paper", "exact"):
-            for model, target in (("closed-form", 50.0), ("numerical", 1000.0)):
+            for model, target in (
+                ("closed-form", 50.0), ("numerical", 1000.0), ("full-order", 1000.0)
+            ):
                 one_critical_speed(params, kinematics, model, speeds)  # warm-up (numba cache)
                 times = []
                 vc = None

@@ -4,7 +4,9 @@ critical speed, the hunting frequency and mode, the kinematic (Klingel) waveleng
 The linear models (``M q'' + (C / V + G V + Cs) q' + K q = 0``, q = (v, psi), project frame
 x forward, y left, z up) come from ``wheelset_mj.stability_closed_form`` (closed forms, each
 term derived in its docstring) or ``wheelset_mj.stability_numeric`` (central-difference
-linearisation of the nonlinear contact force model). No MuJoCo here.
+linearisation of a rigid-contact force composition, ``numerical``; or of the simulation's own
+elastic force model ``wheelset_mj.forces`` at full order in (v, psi, phi), ``full-order``).
+No MuJoCo here.
 
 Eigenvalues: of the first-order state matrix for x = (v, psi, v', psi'); ``s = sigma + i omega``,
 growth rate sigma [1/s] (> 0 unstable), frequency omega / (2 pi) [Hz]. The *least-damped*
@@ -27,7 +29,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Any
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -68,10 +70,20 @@ DEFAULT_SPEEDS = (1.0, 150.0, 0.5)  # LO, HI, STEP [m/s]
 
 
 class ModelKind(Enum):
-    """Which linear model: the closed forms or the numerical linearisation."""
+    """Which linear model: the closed forms, the numerical linearisation of the rigid-contact
+    (v, psi) model, or the full-order elastic linearisation of the simulation's force model
+    (``wheelset_mj.forces``; states v, psi, phi; contact frame t_x = world x projected)."""
 
     CLOSED_FORM = "closed-form"
     NUMERICAL = "numerical"
+    FULL_ORDER = "full-order"
+
+
+class StateModel(Protocol):
+    """Anything with a first-order state matrix at a speed, whose state starts (v, psi, ...)."""
+
+    def state_matrix(self, speed: float) -> NDArray[np.float64]:  # pragma: no cover
+        ...
 
 
 @dataclass(frozen=True)
@@ -123,7 +135,7 @@ class StabilityResult:
     model_kind: ModelKind
     contact_frame: ContactFrame
     coefficients: LinearCoefficients
-    model: LinearModel
+    model: StateModel
     critical: CriticalSpeed
     sweep: Sweep
     kinematic_wavelength: float  # classical, S0 = 1 [m]
@@ -163,13 +175,7 @@ class StabilityResult:
                 "spin_creepage": c.spin_creepage,
                 "shift_per_yaw": c.shift_per_yaw,
             },
-            "matrices": {
-                "mass": self.model.mass.tolist(),
-                "creep_damping": self.model.creep_damping.tolist(),
-                "gyroscopic": self.model.gyroscopic.tolist(),
-                "suspension_damping": self.model.suspension_damping.tolist(),
-                "stiffness": self.model.stiffness.tolist(),
-            },
+            "matrices": _matrices(self.model),
             "sweep": {
                 "speeds": self.sweep.speeds.tolist(),
                 "real": self.sweep.real.tolist(),
@@ -177,6 +183,18 @@ class StabilityResult:
             },
             **self.extra,
         }
+
+
+def _matrices(model: StateModel) -> dict[str, Any] | None:
+    if not isinstance(model, LinearModel):
+        return None  # the full-order model is re-linearised at each speed
+    return {
+        "mass": model.mass.tolist(),
+        "creep_damping": model.creep_damping.tolist(),
+        "gyroscopic": model.gyroscopic.tolist(),
+        "suspension_damping": model.suspension_damping.tolist(),
+        "stiffness": model.stiffness.tolist(),
+    }
 
 
 def _kinematics(value: Kinematics | str) -> Kinematics:
@@ -213,12 +231,14 @@ def build_model(
     contact_frame: ContactFrame = ContactFrame.WHEELSET,
     longitudinal_creepage_factor: float | None = None,
     linearisation_speed: float = 30.0,
-) -> tuple[LinearModel, LinearCoefficients]:
+) -> tuple[StateModel, LinearCoefficients]:
     """The linear model and its coefficient record for ``params`` on ``params.support.kind``.
 
     ``longitudinal_creepage_factor``: override F (closed form only), e.g. 1.0 to switch off the
     roller's extra longitudinal creepage. ``linearisation_speed`` [m/s]: where the numerical
-    Jacobian is taken (its K, C, G do not depend on it; tests hold that).
+    Jacobian is taken (its K, C, G do not depend on it; tests hold that). ``FULL_ORDER``
+    returns a ``stability_numeric.FullOrderModel`` (its contact frame is the simulation's,
+    ``ContactFrame.TRACK``; ``contact_frame`` is ignored).
     """
     from wheelset_mj.contact_patch import nominal_contact
 
@@ -235,7 +255,10 @@ def build_model(
         raise ParameterError(
             "longitudinal_creepage_factor can only be overridden in the closed-form model"
         )
-    from wheelset_mj.stability_numeric import numerical_model
+    from wheelset_mj.stability_numeric import FullOrderModel, numerical_model
+
+    if kind is ModelKind.FULL_ORDER:
+        return FullOrderModel(params, kin), coeffs
 
     lin = numerical_model(
         params, kin, creep, speed=_speed(linearisation_speed, "linearisation_speed"),
@@ -244,7 +267,7 @@ def build_model(
     return lin, coeffs
 
 
-def least_damped(model: LinearModel, speed: float) -> LeastDamped:
+def least_damped(model: StateModel, speed: float) -> LeastDamped:
     """The eigenvalue with the largest real part at ``speed`` V [m/s] and its (v, psi) mode."""
     v = _speed(speed)
     vals, vecs = np.linalg.eig(model.state_matrix(v))
@@ -282,7 +305,7 @@ def least_damped_eigenvalue(
     return least_damped(lin, speed)
 
 
-def sweep(model: LinearModel, speeds: NDArray[np.float64] | list[float]) -> Sweep:
+def sweep(model: StateModel, speeds: NDArray[np.float64] | list[float]) -> Sweep:
     """The least-damped eigenvalue at each speed [m/s]."""
     vs = np.asarray(speeds, dtype=float)
     real = np.empty(vs.size)
@@ -294,11 +317,11 @@ def sweep(model: LinearModel, speeds: NDArray[np.float64] | list[float]) -> Swee
     return Sweep(speeds=vs, real=real, imag=imag)
 
 
-def _max_real(model: LinearModel, speed: float) -> float:
+def _max_real(model: StateModel, speed: float) -> float:
     return float(np.max(np.linalg.eigvals(model.state_matrix(speed)).real))
 
 
-def critical_speed(model: LinearModel, speeds: NDArray[np.float64] | list[float]) -> CriticalSpeed:
+def critical_speed(model: StateModel, speeds: NDArray[np.float64] | list[float]) -> CriticalSpeed:
     """The lowest stable -> unstable crossing of the largest real part on the sweep ``speeds``.
 
     Each sign change on the grid is refined with ``brentq`` (xtol 1e-9 m/s). With no such
@@ -424,11 +447,11 @@ def plot_stability(results: list[StabilityResult], path: str) -> None:
     for res in results:
         sw = res.sweep
         label = f"{res.support}, {res.kinematics.value}, {res.model_kind.value}"
-        axes[0].plot(sw.speeds * 3.6, sw.real, label=label)
+        (line,) = axes[0].plot(sw.speeds * 3.6, sw.real, label=label)
         axes[1].plot(sw.speeds * 3.6, sw.imag / (2.0 * math.pi), label=label)
         sc = axes[2].scatter(sw.real, sw.imag / (2.0 * math.pi), c=sw.speeds * 3.6, s=6)
         if res.critical.speed is not None:
-            axes[0].axvline(res.critical.speed * 3.6, ls=":", lw=0.8)
+            axes[0].axvline(res.critical.speed * 3.6, ls=":", lw=0.8, color=line.get_color())
     axes[0].axhline(0.0, color="k", lw=0.6)
     axes[0].set_xlabel("speed [km/h]")
     axes[0].set_ylabel("growth rate of least-damped eigenvalue [1/s]")

@@ -337,3 +337,117 @@ def numerical_model(
     mass = np.diag([ws.mass + ws.roll_yaw_inertia * a0**2, ws.roll_yaw_inertia])
     suspension_damping = np.diag([sus.lateral_damping, sus.yaw_damping])
     return LinearModel(mass, creep_damping, gyroscopic, suspension_damping, stiffness, label)
+
+
+class FullOrderModel:
+    """The simulation's own force model (``wheelset_mj.forces``), linearised at full order in
+    the lateral subspace (v, psi, phi) with the elastic Hertz contacts, at each speed.
+
+    Symmetry splits the linearised 6-dof wheelset into the antisymmetric (v, psi, phi) and the
+    symmetric (u, w, chi) subsystems; the first holds hunting. The roll phi is a coordinate here
+    (the Hertz springs set it), not the constraint ``A0 v``. Per speed V: the static height w0
+    where the two normal forces carry P = m g + extra_axle_load (Newton), then central
+    differences of the generalised forces of ``forces.wheel_forces_nb`` (Kalker linear law with
+    the per-wheel N-dependent patch, contact damping, contact frame t_x = world x projected, so
+    compare with ``ContactFrame.TRACK``): ``Q_v = sum F_y``, ``Q_psi = M . e_z``,
+    ``Q_phi = M . (Rz(psi) e_x)``, M the moment about the centre. Added: the suspension
+    (``ky``, ``2 kx b^2`` and dampers, as in the closed form) and the gyroscopic forces
+    ``Q_psi = -Iy Omega phi'``, ``Q_phi = +Iy Omega psi'`` (Omega = V / r0). Mass
+    ``diag(m, I, I)``. State ``(v, psi, phi, v', psi', phi')``. The flange spring is off
+    (linear model).
+    """
+
+    def __init__(self, params: Params, kinematics: Kinematics | str, step: float = 1e-8) -> None:
+        from wheelset_mj.forces import CreepModel, GeometryModel, build_contact_setup
+
+        kin = kinematics if isinstance(kinematics, Kinematics) else Kinematics(str(kinematics))
+        self.params = params
+        self.label = f"{params.support.kind.value}/{kin.value}/full-order"
+        self._setup = build_contact_setup(
+            params, 1.0, CreepModel.LINEAR, GeometryModel(kin.value), flange=False
+        )
+        self._step = step
+        self._warm = np.array(self._setup.warm_start, dtype=float)
+
+    def _wheels(self, contact: Vec, qpos: Vec, qvel: Vec) -> Vec:
+        from wheelset_mj.forces import N_WHEEL_OUTPUTS, wheel_forces_nb
+
+        out = np.zeros((2, N_WHEEL_OUTPUTS))
+        warm = self._warm.copy()
+        wheel_forces_nb(qpos, qvel, self._setup.geometry, contact, warm, out)
+        return out
+
+    def _height(self, contact: Vec, speed: float) -> float:
+        from wheelset_mj.forces import OUT_FX
+
+        load = self.params.axle_load
+        w = float(self._setup.static_vertical)
+        omega = speed / self.params.wheelset.rolling_radius
+        for _ in range(30):
+            h = 1e-9
+            f = []
+            for dw in (0.0, h):
+                out = self._wheels(
+                    contact,
+                    np.array([0.0, 0.0, w + dw, 0.0, 0.0, 0.0]),
+                    np.array([0.0, 0.0, 0.0, 0.0, 0.0, omega]),
+                )
+                f.append(float(out[0, OUT_FX + 2] + out[1, OUT_FX + 2]) - load)
+            slope = (f[1] - f[0]) / h
+            dw_step = -f[0] / slope
+            w += dw_step
+            if abs(dw_step) < 1e-15:
+                break
+        return w
+
+    def _generalized(self, contact: Vec, w0: float, x: Vec, speed: float) -> Vec:
+        from wheelset_mj.forces import OUT_FX, OUT_MX, OUT_PX
+
+        v, psi, phi, vdot, psidot, phidot = (float(a) for a in x)
+        omega = speed / self.params.wheelset.rolling_radius
+        qpos = np.array([0.0, v, w0, psi, phi, 0.0])
+        qvel = np.array([0.0, vdot, 0.0, psidot, phidot, omega])
+        out = self._wheels(contact, qpos, qvel)
+        centre = np.array([0.0, v, w0])
+        force = np.zeros(3)
+        moment = np.zeros(3)
+        for j in (0, 1):
+            f = out[j, OUT_FX : OUT_FX + 3]
+            p = out[j, OUT_PX : OUT_PX + 3] - centre
+            force += f
+            moment += _cross(p, f) + out[j, OUT_MX : OUT_MX + 3]
+        e_roll = np.array([math.cos(psi), math.sin(psi), 0.0])
+        return np.array([force[1], moment[2], float(moment @ e_roll)])
+
+    def state_matrix(self, speed: float) -> Vec:
+        """x' = A x for x = (v, psi, phi, v', psi', phi') at speed V [m/s]."""
+        from wheelset_mj.forces import CONTACT_SPEED
+
+        contact = np.array(self._setup.contact, dtype=float)
+        contact[CONTACT_SPEED] = speed
+        w0 = self._height(contact, speed)
+        jac = np.zeros((3, 6))
+        for i in range(6):
+            h = self._step if i < 3 else self._step * max(speed, 1.0) * 100.0
+            dx = np.zeros(6)
+            dx[i] = h
+            qp = self._generalized(contact, w0, dx, speed)
+            qm = self._generalized(contact, w0, -dx, speed)
+            jac[:, i] = (qp - qm) / (2.0 * h)
+        ws, sus = self.params.wheelset, self.params.suspension
+        stiffness = -jac[:, :3]
+        damping = -jac[:, 3:]
+        stiffness[0, 0] += sus.lateral_stiffness
+        stiffness[1, 1] += sus.yaw_stiffness
+        damping[0, 0] += sus.lateral_damping
+        damping[1, 1] += sus.yaw_damping
+        gyro = ws.spin_inertia * speed / ws.rolling_radius
+        damping[1, 2] += gyro
+        damping[2, 1] -= gyro
+        mass = np.diag([ws.mass, ws.roll_yaw_inertia, ws.roll_yaw_inertia])
+        minv = np.linalg.inv(mass)
+        a = np.zeros((6, 6))
+        a[:3, 3:] = np.eye(3)
+        a[3:, :3] = -minv @ stiffness
+        a[3:, 3:] = -minv @ damping
+        return a

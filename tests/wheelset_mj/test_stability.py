@@ -306,3 +306,27 @@ def test_stable_everywhere_is_reported(ref):
     res = analyse(ref, "paper", "closed-form", np.arange(1.0, 50.0, 1.0))
     assert res.critical.speed is None
     assert res.critical.reason == "stable at every speed in range"
+
+
+@pytest.mark.parametrize("support", ["track", "rollers"])
+@pytest.mark.parametrize("kin", ["paper", "exact"])
+def test_full_order_elastic_force_model_agrees_with_closed_form(ref, support, kin):
+    """The simulation's force model (wheelset_mj.forces: elastic Hertz contacts, per-wheel
+    N-dependent patches, contact damping, t_x = world x projected) linearised at full order in
+    (v, psi, phi) against the rigid-contact closed form in the same contact frame (TRACK).
+    Expected differences, estimated a priori: the quasi-static roll of the closed form,
+    (omega_hunt / omega_roll)^2 ~ (54 / 1300)^2 ~ 0.2 %; the left/right difference of the
+    normal forces in f23 (about 2 f23 s0 A0^2 / (gamma0 B0) ~ 5e3 N/m against K_vv ~ 1e6 N/m,
+    0.5 %). Tolerance 1 % on the critical speed, and on the hunting frequency compared at the
+    same speed (the closed form's critical speed; bogie load)."""
+    p = ref.with_overrides(BOGIE).with_support(support)
+    speeds = np.arange(20.0, 400.0, 10.0)
+    cf = analyse(p, kin, "closed-form", speeds, contact_frame=ContactFrame.TRACK)
+    fo = analyse(p, kin, "full-order", speeds)
+    assert cf.critical.speed is not None and fo.critical.speed is not None
+    assert fo.critical.speed == pytest.approx(cf.critical.speed, rel=1e-2)
+    at_c = cf.critical.at_critical
+    assert at_c is not None
+    at_f = least_damped(fo.model, cf.critical.speed)
+    assert at_f.frequency == pytest.approx(at_c.frequency, rel=1e-2)
+    assert fo.to_dict()["matrices"] is None

@@ -23,9 +23,11 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--model",
-        choices=["closed-form", "numerical"],
+        choices=["closed-form", "numerical", "full-order"],
         default="closed-form",
-        help="closed-form matrices or the numerical linearisation (default: closed-form)",
+        help="closed-form matrices, the numerical linearisation of the rigid-contact model, or "
+        "the full-order elastic linearisation of the simulation's force model "
+        "(default: closed-form)",
     )
     p.add_argument(
         "--contact-frame",
