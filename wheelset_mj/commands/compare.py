@@ -1,0 +1,33 @@
+"""``wheelset-mj compare``: the whole track-vs-rollers report (markdown, PNG figures, .rrd)."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from wheelset_mj.commands.common import params_from_args
+
+
+def register(sub: Any, parent: argparse.ArgumentParser) -> None:
+    """Add the ``compare`` sub-command."""
+    p = sub.add_parser(
+        "compare",
+        parents=[parent],
+        help="the track-vs-rollers report: tables, geometry, critical speeds, hunting, patches",
+    )
+    p.add_argument("--out", default="report", metavar="DIR", help="output folder (default: report)")
+    p.add_argument("--no-recordings", action="store_true", help="skip the .rrd recordings")
+    p.set_defaults(handler=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Write DIR/report.md with its figures and recordings; print where."""
+    from wheelset_mj.report import make_report, stderr_progress
+
+    params = params_from_args(args)
+    report = make_report(params, args.out, record=not args.no_recordings,
+                         progress=stderr_progress)
+    print(f"report: {report.out_dir / 'report.md'}")
+    for path in report.figures + report.recordings:
+        print(f"  {path}")
+    return 0
