@@ -35,7 +35,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.optimize import brentq
 
-from wheelset_mj.errors import NumericalError, ParameterError
+from wheelset_mj.errors import NumericalError, ParameterError, parse_choice
 from wheelset_mj.params import Params
 from wheelset_mj.stability_closed_form import (
     ContactFrame,
@@ -197,26 +197,6 @@ def _matrices(model: StateModel) -> dict[str, Any] | None:
     }
 
 
-def _kinematics(value: Kinematics | str) -> Kinematics:
-    if isinstance(value, Kinematics):
-        return value
-    try:
-        return Kinematics(str(value))
-    except ValueError:
-        valid = ", ".join(k.value for k in Kinematics)
-        raise ParameterError(f"kinematics = {value!r} is not one of: {valid}") from None
-
-
-def _model_kind(value: ModelKind | str) -> ModelKind:
-    if isinstance(value, ModelKind):
-        return value
-    try:
-        return ModelKind(str(value))
-    except ValueError:
-        valid = ", ".join(k.value for k in ModelKind)
-        raise ParameterError(f"model = {value!r} is not one of: {valid}") from None
-
-
 def _speed(value: float, name: str = "speed") -> float:
     v = float(value)
     if not (math.isfinite(v) and v > 0.0):
@@ -242,8 +222,8 @@ def build_model(
     """
     from wheelset_mj.contact_patch import nominal_contact
 
-    kin = _kinematics(kinematics)
-    kind = _model_kind(model)
+    kin = parse_choice(Kinematics, kinematics, "kinematics")
+    kind = parse_choice(ModelKind, model, "model")
     coeffs = linear_coefficients(params, kin)
     if longitudinal_creepage_factor is not None:
         coeffs = with_longitudinal_creepage_factor(coeffs, longitudinal_creepage_factor)
@@ -418,8 +398,8 @@ def analyse(
     if speeds is None:
         lo, hi, step = DEFAULT_SPEEDS
         speeds = parse_speed_range(f"{lo}:{hi}:{step}")
-    kin = _kinematics(kinematics)
-    kind = _model_kind(model)
+    kin = parse_choice(Kinematics, kinematics, "kinematics")
+    kind = parse_choice(ModelKind, model, "model")
     lin, coeffs = build_model(params, kin, kind, contact_frame, longitudinal_creepage_factor)
     return StabilityResult(
         support=params.support.kind.value,

@@ -91,7 +91,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from contact_plugin.kalker import CreepCoefficients
-from wheelset_mj.errors import ParameterError
+from wheelset_mj.errors import ParameterError, parse_choice
+from wheelset_mj.geometry import GeometryModel as Kinematics  # one enum: paper | exact
 from wheelset_mj.params import Params
 
 __all__ = [
@@ -122,13 +123,6 @@ class ContactFrame(Enum):
 
     WHEELSET = "wheelset"
     TRACK = "track"
-
-
-class Kinematics(Enum):
-    """Which contact kinematics fills the linear model's coefficients."""
-
-    PAPER = "paper"  # the paper's closed forms (eqs 7-28, 48-49, 76-78), ERRATA applied
-    EXACT = "exact"  # the exact contact search's manifold and creepages (ERRATA, "suspect")
 
 
 @dataclass(frozen=True)
@@ -185,16 +179,6 @@ class LinearModel:
         return a
 
 
-def _validated_kinematics(kinematics: Kinematics | str) -> Kinematics:
-    if isinstance(kinematics, Kinematics):
-        return kinematics
-    try:
-        return Kinematics(str(kinematics))
-    except ValueError:
-        valid = ", ".join(k.value for k in Kinematics)
-        raise ParameterError(f"kinematics = {kinematics!r} is not one of: {valid}") from None
-
-
 def linear_coefficients(params: Params, kinematics: Kinematics | str) -> LinearCoefficients:
     """The coefficient record for ``params`` (its support) and a kinematics model.
 
@@ -207,7 +191,7 @@ def linear_coefficients(params: Params, kinematics: Kinematics | str) -> LinearC
     """
     from wheelset_mj.geometry import paper_coefficients
 
-    kin = _validated_kinematics(kinematics)
+    kin = parse_choice(Kinematics, kinematics, "kinematics")
     pc = paper_coefficients(params)
     ws = params.wheelset
     r0, a0, g0 = ws.rolling_radius, ws.contact_half_distance, ws.cone_angle
