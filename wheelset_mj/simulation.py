@@ -12,6 +12,15 @@ A run stops early with a status that says why and keeps every sample up to then:
 ``diverged`` (non-finite or runaway state: pose rates beyond 100 m/s or rad/s, the wheelset
 more than 1 cm off its vertical position or rolled more than 0.1 rad), ``derailed`` (|v| or |u|
 beyond ``flange.derailment_displacement``), ``interrupted`` (Ctrl-C, or ``stop()`` from a hook).
+
+A speed that changes during a run (the ramp-down method of ``wheelset_mj.bifurcation``):
+``run(..., speed_profile=V_of_t)``. Before each kept sample's steps the speed V(t) [m/s] is set
+(zero-order hold over one sample interval): the contact kernel's speed (creepage normalisation
+and the support's surface velocity, ``forces.CONTACT_SPEED``) and the wheelset's spin, which
+gets the jump ``(V_new - V_old) / r0`` so that its nominal rolling follows the support (as if
+the vehicle's traction/brakes kept the mean rolling matched: no braking creepage appears).
+The inertial force of the decelerating vehicle frame on the wheelset (``-m dV/dt`` along x)
+is neglected. Each new lowest speed is checked against the time step's stability limit.
 """
 
 from __future__ import annotations
@@ -32,8 +41,10 @@ import numpy as np
 
 from contact_plugin.callback import ContactCallback, installed
 from contact_plugin.creep import CreepModel
-from wheelset_mj.errors import ScenarioError
+from wheelset_mj.errors import ScenarioError, parse_choice
 from wheelset_mj.forces import (
+    CONTACT_FLANGE_ON,
+    CONTACT_SPEED,
     OUT_ADHESION,
     OUT_MZ,
     OUT_N,
@@ -47,6 +58,7 @@ from wheelset_mj.forces import (
     GeometryModel,
     build_contact_setup,
 )
+from wheelset_mj.geometry import constrained_pose
 from wheelset_mj.model import Dof, build_model, roller_quaternion
 from wheelset_mj.params import Params
 from wheelset_mj.timestep import stable_time_step
@@ -181,8 +193,8 @@ class Simulation:
             raise ScenarioError(f"speed must be a finite number > 0 [m/s], got {speed!r}")
         self.params = params
         self.speed = float(speed)
-        self.creep_model = _enum(CreepModel, creep_model, "creep_model")
-        self.kinematics = _enum(GeometryModel, kinematics, "kinematics")
+        self.creep_model = parse_choice(CreepModel, creep_model, "creep_model", ScenarioError)
+        self.kinematics = parse_choice(GeometryModel, kinematics, "kinematics", ScenarioError)
         self.step_limit = stable_time_step(params, self.speed, flange=flange)
         if dt is None:
             self.dt = self.step_limit.default
@@ -200,13 +212,25 @@ class Simulation:
         self._stop_requested = False
         self._stop_reason = ""
         self.samples = SampleBuffers(1)
+        self.current_speed = self.speed  # V [m/s] in use now (differs only with a speed_profile)
+        self._travel_offset = 0.0  # support travel minus current_speed * t [m] (roller drawing)
+        self._checked_speed = self.speed  # lowest speed whose step limit dt has passed [m/s]
         self.reset()
 
     def reset(self, initial_lateral: float = 0.0, initial_yaw: float = 0.0) -> None:
-        """Centred rolling at V, sunk by the static Hertz approach, with (v0, psi0) applied."""
+        """Rolling at V from the disturbed pose (v0, psi0) on the rigid-contact constraint
+        manifold (w and phi from ``geometry.constrained_pose``, so that neither wheel starts
+        out of contact or deep in it), sunk by the static Hertz approach."""
         d = self.data
         mujoco.mj_resetData(self.model, d)
-        d.qpos[Dof.VERTICAL] = self.setup.static_vertical
+        self.setup.contact[CONTACT_SPEED] = self.speed
+        self.current_speed = self.speed
+        self._travel_offset = 0.0
+        vertical, roll = constrained_pose(
+            self.setup.geometry, initial_lateral, initial_yaw, 0.0, self.kinematics.code
+        )
+        d.qpos[Dof.VERTICAL] = vertical + self.setup.static_vertical
+        d.qpos[Dof.ROLL] = roll
         d.qpos[Dof.LATERAL] = initial_lateral
         d.qpos[Dof.YAW] = initial_yaw
         d.qvel[Dof.SPIN] = self.speed / self.params.wheelset.rolling_radius
@@ -242,11 +266,15 @@ class Simulation:
         sample_rate: float = 1000.0,
         observers: tuple[RunObserver, ...] = (),
         progress: Callable[[float], None] | None = None,
+        speed_profile: Callable[[float], float] | None = None,
     ) -> Result:
         """Simulate ``duration`` [s] from centred rolling plus (v0 [m], psi0 [rad]).
 
         Samples are kept at ``sample_rate`` [Hz] (rounded to whole steps). ``observers`` see
         every sample (``RunObserver``); ``progress(fraction)`` is called about 100 times.
+        ``speed_profile(t)`` [m/s], t [s]: a speed that changes during the run (module
+        docstring); the speed of each sample is in ``result.metadata["speed"]`` [m/s]. A speed
+        below one at which ``dt`` is stable raises ``ScenarioError``.
         """
         if not (math.isfinite(duration) and duration > 0.0):
             raise ScenarioError(f"duration must be a finite number > 0 [s], got {duration!r}")
@@ -262,6 +290,11 @@ class Simulation:
         stride = max(1, round(1.0 / (sample_rate * self.dt)))
         n_samples = n_steps // stride + 1
         self.samples = SampleBuffers(n_samples)
+        speeds: np.ndarray | None = None  # V [m/s] of each sample, with a speed_profile only
+        if speed_profile is not None:
+            speeds = np.full(n_samples, self.speed)
+            self._set_speed(speed_profile(0.0))
+            speeds[0] = self.current_speed
         self._record(0)
         for observer in observers:
             observer.start(self)
@@ -273,6 +306,9 @@ class Simulation:
         try:
             with installed(self.callback), self._sigint_stops_the_run():
                 for index in range(1, n_samples):
+                    if speed_profile is not None and speeds is not None:
+                        self._set_speed(speed_profile(float(d.time)))
+                        speeds[index] = self.current_speed
                     mujoco.mj_step(m, d, stride)
                     steps += stride
                     self._record(index)
@@ -292,9 +328,28 @@ class Simulation:
             status, message = RunStatus.INTERRUPTED, "interrupted (Ctrl-C)"
         wall = time.perf_counter() - start
         result = self._result(kept, status, message, steps, wall)
+        if speeds is not None:
+            result.metadata["speed"] = speeds[:kept].copy()
         for observer in observers:
             observer.finish(self, result)
         return result
+
+    def _set_speed(self, speed: float) -> None:
+        """Switch to speed V [m/s] now: contact kernel, wheelset spin, support travel."""
+        v = float(speed)
+        if not (math.isfinite(v) and v > 0.0):
+            raise ScenarioError(f"speed_profile must give a finite speed > 0 [m/s], got {speed!r}")
+        if v < self._checked_speed:
+            flange = bool(self.setup.contact[CONTACT_FLANGE_ON] != 0.0)
+            stable_time_step(self.params, v, flange=flange).check(self.dt)
+            self._checked_speed = v
+        old = self.current_speed
+        if v == old:
+            return
+        self._travel_offset += (old - v) * self.data.time
+        self.current_speed = v
+        self.setup.contact[CONTACT_SPEED] = v
+        self.data.qvel[Dof.SPIN] += (v - old) / self.params.wheelset.rolling_radius
 
     def _record(self, index: int) -> None:
         d = self.data
@@ -305,7 +360,8 @@ class Simulation:
         b.spin_rate[index] = d.qvel[Dof.SPIN]
         b.wheels[index] = self.callback.wheel_outputs
         if self.built.roller_mocap >= 0:
-            angle = -self.speed / self.params.support.roller_radius * d.time
+            r_r = self.params.support.roller_radius
+            angle = -self.current_speed / r_r * d.time - self._travel_offset / r_r
             d.mocap_quat[self.built.roller_mocap] = roller_quaternion(angle)
 
     def _check_state(self, derail: float) -> tuple[RunStatus, str] | None:
@@ -381,13 +437,3 @@ class SampleBuffers:
         self.qpos = np.zeros((n, 6))
         self.spin_rate = np.zeros(n)
         self.wheels = np.zeros((n, 2, N_WHEEL_OUTPUTS))
-
-
-def _enum(cls: Any, value: Any, name: str) -> Any:
-    if isinstance(value, cls):
-        return value
-    try:
-        return cls(value)
-    except ValueError:
-        valid = ", ".join(m.value for m in cls)
-        raise ScenarioError(f"{name} = {value!r} is not one of: {valid}") from None

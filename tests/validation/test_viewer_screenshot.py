@@ -19,7 +19,6 @@ import os
 import signal
 import socket
 import subprocess
-import sys
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -111,14 +110,14 @@ def screenshot(recording: Path, out: Path, at_time: float) -> Path:
 
 
 def _make_recording(path: Path) -> Path:
-    """A 1 s synthetic run (tests/wheelset_mj/test_recorder.py's closed-form samples), or a
-    real short Simulation when the backend runs."""
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "wheelset_mj"))
-    try:
-        import test_recorder as synthetic
-    finally:
-        sys.path.pop(0)
-    synthetic._fake_run(path, 1000)
+    """A 1 s run on track at 30 m/s from v0 = 2 mm, psi0 = 1 mrad (a short real Simulation)."""
+    from wheelset_mj.params import reference_params
+    from wheelset_mj.recorder import Recorder
+    from wheelset_mj.simulation import Simulation
+
+    sim = Simulation(reference_params(), speed=30.0)
+    result = sim.run(1.0, initial_lateral=2e-3, initial_yaw=1e-3, observers=(Recorder(path),))
+    assert result.status.value == "completed", result.message
     return path
 
 

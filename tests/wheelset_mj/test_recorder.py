@@ -162,7 +162,8 @@ def _read(path: Path) -> dict[str, list[Any]]:
 
 
 def _series(chunks: dict[str, list[Any]], entity: str, column: str) -> tuple[np.ndarray, list]:
-    """(times [s], values per row) of one component column across the chunks of ``entity``."""
+    """(times [s], values per row) of one component column across the chunks of ``entity``
+    (rows where the column is null, i.e. not logged, are left out)."""
     times: list[int] = []
     values: list[Any] = []
     for rb in chunks[entity]:
@@ -170,8 +171,11 @@ def _series(chunks: dict[str, list[Any]], entity: str, column: str) -> tuple[np.
             continue
         import pyarrow as pa
 
-        times.extend(rb.column(TIMELINE).cast(pa.int64()).to_pylist())
-        values.extend(rb.column(column).to_pylist())
+        for t, v in zip(rb.column(TIMELINE).cast(pa.int64()).to_pylist(),
+                        rb.column(column).to_pylist(), strict=True):
+            if v is not None:
+                times.append(t)
+                values.append(v)
     order = np.argsort(times, kind="stable")
     return np.asarray(times)[order] * 1e-9, [values[i] for i in order]
 
@@ -251,7 +255,10 @@ def test_logged_series_equal_samples_at_several_times(tmp_path: Path) -> None:
         assert tt.size == n
         for k in checks:
             assert _at(tt, vv, s.time[k]) == list(s.wheels[k, :, col]), entity
+    # The 3D scene at scene_rate = 100 Hz: every 10th sample of the 1 kHz run, and the last.
     tt, vv = _series(chunks, "/scene/wheelset", "Transform3D:translation")
+    np.testing.assert_allclose(tt, np.append(s.time[::10], s.time[n - 1]), atol=1e-9)
+    checks = [0, 10, 490, 500, 770, 1000, 1230]
     for k in checks:
         np.testing.assert_allclose(_at(tt, vv, s.time[k])[0], s.qpos[k, :3], rtol=1e-6,
                                    atol=1e-9)
@@ -277,7 +284,8 @@ def test_patch_images_at_patch_rate(tmp_path: Path) -> None:
     chunks = _read(path)
     for side in ("right", "left"):
         for kind in ("adhesion", "traction"):
-            times, _ = _series(chunks, f"/patches/{side}/{kind}", "Image:buffer")
+            times, _ = _series(chunks, f"/patches/{side}/{kind}",
+                                  "SegmentationImage:buffer")
             np.testing.assert_allclose(times, [0.0, 0.1, 0.2, 0.3, 0.4], atol=1e-9)
 
 
@@ -288,7 +296,7 @@ def test_rollers_turn_at_omega_r(tmp_path: Path) -> None:
     rr_ = sim.params.support.roller_radius
     assert sim.params.support.kind is SupportKind.ROLLERS
     tt, vv = _series(_read(path), "/scene/rollers/rotor", "Transform3D:quaternion")
-    for k in (0, 100, 299):
+    for k in (0, 100, 290):  # scene rows every 10 samples (100 Hz)
         t = sim.samples.time[k]
         angle = -SPEED / rr_ * t
         np.testing.assert_allclose(_at(tt, vv, t)[0], [0.0, math.sin(angle / 2), 0.0,
@@ -305,7 +313,7 @@ def test_interrupted_run_keeps_data_up_to_interruption(tmp_path: Path) -> None:
     assert tt.size == 740
     assert vv[-1] == [sim.samples.qpos[739, Dof.YAW]]
     _, status = _series(chunks, "/status", "TextDocument:text")
-    assert "interrupted" in status[-1][0] if isinstance(status[-1], list) else status[-1]
+    assert "interrupted" in str(status[-1])
 
 
 @pytest.mark.filterwarnings("ignore:RRD file has no footer")  # expected: killed before the footer
@@ -315,7 +323,7 @@ def test_killed_process_leaves_readable_chunks(tmp_path: Path) -> None:
     path = tmp_path / "killed.rrd"
     here = Path(__file__).resolve().parent
     code = textwrap.dedent(f"""
-        import os, signal, sys
+        import os, signal, sys, time
         sys.path.insert(0, {str(here)!r})
         import test_recorder as t
         params = t.reference_params()
@@ -325,6 +333,7 @@ def test_killed_process_leaves_readable_chunks(tmp_path: Path) -> None:
         for k in range(1100):
             t._fill(sim.samples, k, k / 1000.0, params)
             rec.sample(sim, k)
+        time.sleep(0.5)  # the writer thread stores handed-over chunks within milliseconds
         os.kill(os.getpid(), signal.SIGKILL)
     """)
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, timeout=120,
@@ -463,3 +472,101 @@ def test_real_result_recorded_after_the_fact(tmp_path: Path) -> None:
     assert tt.size == result.time.size
     for k in (0, 50, result.time.size - 1):
         assert _at(tt, vv, result.time[k]) == list(result.wheels["normal_force"][k])
+
+
+def _listening(port: int) -> list[str]:
+    """Local addresses (hex, as in /proc/net/tcp{,6}) listening on ``port``."""
+    found = []
+    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            lines = Path(table).read_text().splitlines()[1:]
+        except OSError:
+            continue
+        for line in lines:
+            local, state = line.split()[1], line.split()[3]
+            address, hex_port = local.rsplit(":", 1)
+            if state == "0A" and int(hex_port, 16) == port:  # 0A = LISTEN
+                found.append(address)
+    return found
+
+
+@pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="needs Linux /proc/net/tcp")
+def test_serve_binds_localhost_only(tmp_path: Path) -> None:
+    """serve=True: the gRPC server and the web viewer listen on 127.0.0.1 only (never 0.0.0.0),
+    and close() stops the viewer process it started."""
+    import socket
+    import time
+
+    from wheelset_mj.recorder import _free_port, _rerun_binary
+
+    if not _rerun_binary().is_file():
+        pytest.skip("the rerun viewer binary (rerun_cli) is absent")
+    grpc_port, web_port = _free_port(), _free_port()
+    rec = Recorder(tmp_path / "served.rrd", serve=True, grpc_port=grpc_port, web_port=web_port)
+    rec.open(reference_params(), SPEED)
+    try:
+        deadline = time.monotonic() + 20.0
+        while not (_listening(grpc_port) and _listening(web_port)):
+            assert time.monotonic() < deadline, "the servers did not start"
+            time.sleep(0.1)
+        loopback = "0100007F"  # 127.0.0.1 in /proc/net/tcp's little-endian hex
+        assert _listening(grpc_port) == [loopback] and _listening(web_port) == [loopback]
+        assert rec.viewer_url is not None and rec.viewer_url.startswith("http://127.0.0.1:")
+        with socket.create_connection(("127.0.0.1", web_port), timeout=5.0):
+            pass
+        viewer = rec._viewer
+        assert viewer is not None
+    finally:
+        rec.close()
+    assert viewer.poll() is not None, "the web viewer process is still running after close()"
+
+
+def test_patch_paint_kernel_equals_reference() -> None:
+    """The numba painter gives the numpy twin's images pixel for pixel (random maps)."""
+    from wheelset_mj.recorder import PatchRaster
+
+    rng = np.random.default_rng(3)
+    for aspect, (nx, ny) in ((0.7, (20, 20)), (1.3, (32, 24)), (4.0, (8, 40))):
+        raster = PatchRaster(aspect, nx, ny)
+        adhesion = rng.random((ny, nx)) < 0.5
+        traction = rng.random((ny, nx)) * 1.2 - 0.1  # includes values outside [0, 1]
+        fast = raster.images(adhesion, traction)
+        ref = raster.images_reference(adhesion, traction)
+        np.testing.assert_array_equal(fast[0], ref[0])
+        np.testing.assert_array_equal(fast[1], ref[1])
+
+
+def test_sigint_during_simulate_out_leaves_readable_recording(tmp_path: Path) -> None:
+    """``wheelset-mj simulate --out`` interrupted by SIGINT mid-run (issue 6 acceptance): the
+    recording reads back with every sample up to the interruption, the last one equal to the
+    CSV's last row, and the status "interrupted"."""
+    import time
+
+    rrd, csv = tmp_path / "run.rrd", tmp_path / "run.csv"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "wheelset_mj.cli", "simulate", "--duration", "500",
+         "--initial-lateral", "0.002", "--out", str(rrd), "--csv", str(csv), "--json"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 60.0
+        while not (rrd.exists() and rrd.stat().st_size > 300_000):  # a few chunks written
+            assert proc.poll() is None, proc.stderr.read().decode()[-2000:] if proc.stderr else ""
+            assert time.monotonic() < deadline, "no recording appeared"
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=60.0)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    chunks = _read(rrd)
+    tt, vv = _series(chunks, "/series/pose/lateral", "Scalars:scalars")
+    _, status = _series(chunks, "/status", "TextDocument:text")
+    assert "interrupted" in str(status[-1])
+    if csv.exists():  # the CSV (written with 10 significant digits) holds the same samples
+        data = np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)
+        header = csv.read_text().splitlines()[0].split(",")
+        assert tt.size == data.shape[0]
+        last = data[-1, header.index("lateral")]
+        assert abs(vv[-1][0] - last) <= 1e-9 * abs(last) + 1e-15
+    np.testing.assert_allclose(np.diff(tt), 1e-3, atol=1e-9)  # no gap: every kept sample

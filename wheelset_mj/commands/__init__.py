@@ -8,5 +8,6 @@ COMMAND_MODULES: tuple[str, ...] = (
     "geometry",
     "simulate",
     "stability",
+    "bifurcation",
     "compare",
 )

@@ -1,0 +1,78 @@
+"""``wheelset-mj bifurcation`` through a real subprocess: JSON fields (SI), both branches per
+speed, the PNG diagram (one support and track vs rollers), the ramp method, one-line errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+SUSPENSION = ["--set", "suspension.longitudinal_stiffness=5e5",
+              "--set", "suspension.lateral_stiffness=1e6"]
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "wheelset_mj.cli", "bifurcation", *SUSPENSION, *args],
+        capture_output=True,
+        text=True,
+    )
+
+
+def test_sweep_json_and_diagram(tmp_path):
+    """Two speeds straddling the linear critical speed (about 100 m/s for this suspension):
+    centred running at 60 m/s, hunting at 130 m/s on both branches, into the flange."""
+    out = run_cli("--speeds", "60:130:70", "--creep-model", "saturated", "--duration", "4",
+                  "--jobs", "1", "--out", str(tmp_path), "--json")
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout)
+    assert d["support"] == "track" and d["method"] == "sweep" and d["kinematics"] == "exact"
+    v_lin = d["linear_critical_speed"]
+    assert 60.0 < v_lin < 130.0
+    assert [p["speed"] for p in d["points"]] == [60.0, 130.0]
+    low, high = d["points"]
+    assert low["amplitude_small"] == low["amplitude_large"] == 0.0 and low["frequency"] is None
+    assert high["amplitude_small"] > d["flange_clearance"]
+    assert high["amplitude_large"] > d["flange_clearance"]
+    assert high["frequency"] > 0.0
+    assert d["nonlinear_critical_speed"] == 130.0
+    assert d["nonlinear_critical_bracket"] == [60.0, 130.0]
+    assert d["hunts_above_linear"] is True
+    png = tmp_path / "bifurcation_track_exact_saturated_sweep.png"
+    assert d["plot"] == str(png) and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_compare_supports_one_figure(tmp_path):
+    out = run_cli("--speeds", "60:130:70", "--creep-model", "saturated", "--duration", "3",
+                  "--jobs", "1", "--compare-supports", "--out", str(tmp_path), "--json")
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout)
+    assert d["track"]["support"] == "track" and d["rollers"]["support"] == "rollers"
+    assert (tmp_path / "bifurcation_track_vs_rollers_exact_saturated_sweep.png").exists()
+
+
+def test_ramp_method_json():
+    out = run_cli("--speeds", "80:120:10", "--method", "ramp", "--creep-model", "saturated",
+                  "--json")
+    assert out.returncode == 0, out.stderr
+    d = json.loads(out.stdout)
+    assert d["method"] == "ramp" and d["ramp"]["rate"] == pytest.approx(5.0 / 3.6)
+    assert [p["speed"] for p in d["points"]] == [80.0, 90.0, 100.0, 110.0, 120.0]
+    assert all(p["amplitude_small"] is None for p in d["points"])
+    assert d["points"][-1]["amplitude_large"] > d["flange_clearance"]
+    assert 80.0 < d["nonlinear_critical_speed"] < d["linear_critical_speed"]
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--speeds", "130:60:5"], "--speeds HI must be > LO"),
+        (["--speeds", "60:130:70", "--jobs", "0"], "--jobs must be >= 1"),
+    ],
+)
+def test_bad_input_is_one_line_with_exit_code_2(args, message):
+    out = run_cli(*args)
+    assert out.returncode == 2
+    assert message in out.stderr and len(out.stderr.strip().splitlines()) == 1
