@@ -14,7 +14,7 @@ def test_report_sections_figures_and_numbers(tmp_path):
     report = make_report(params, tmp_path, record=False)
     text = (tmp_path / "report.md").read_text()
     for heading in ("## 1. Tables 1-4", "## 2. Contact geometry", "## 3. Linear stability",
-                    "## 4. Hunting", "## 5. Contact patches"):
+                    "## 4. Hunting", "## 5. Contact patches", "## 6. Nonlinear hunting"):
         assert heading in text
     for figure in report.figures:
         assert figure.is_file() and figure.stat().st_size > 10_000
@@ -35,4 +35,4 @@ def test_compare_command_prints_where_it_wrote(tmp_path):
          "--no-recordings"], capture_output=True, text=True,
     )
     assert out.returncode == 0, out.stderr
-    assert "report.md" in out.stdout and "compare: [5/5] contact patches" in out.stderr
+    assert "report.md" in out.stdout and "compare: [6/6] nonlinear hunting" in out.stderr

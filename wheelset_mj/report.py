@@ -11,7 +11,9 @@ to ``DIR/report.md`` with its figures (PNG) and recordings (.rrd):
    rollers with the paper's kinematics but the creepage factor set back to 1), with the
    wheelset's own load and with the paper's bogie load, and the kinematic wavelengths;
 4. hunting time histories on both supports at one speed, from the MuJoCo simulation;
-5. the FASTSIM contact-patch maps (adhesion and slip, traction), like the paper's Figs 8-9.
+5. the FASTSIM contact-patch maps (adhesion and slip, traction), like the paper's Figs 8-9;
+6. the nonlinear hunting: bifurcation diagrams (FASTSIM, flange on) from a coarse speed sweep
+   with a small and a large disturbance, track and rollers, both kinematics.
 
 Every number is computed when the report is made; the text around them states only what the
 numbers show.
@@ -303,6 +305,54 @@ def section_patches(report: Report, params: Params) -> None:
     )
 
 
+BIFURCATION_SPEEDS = np.arange(45.0, 110.0 + 1e-9, 5.0)  # [m/s], coarse: the report's budget
+
+
+def section_bifurcation(report: Report, params: Params,
+                        progress: Callable[[str], None] | None) -> None:
+    """Section 6: bifurcation diagrams, track vs rollers, paper and exact kinematics."""
+    from wheelset_mj.bifurcation import analyse, plot_bifurcation
+
+    lines = ["| kinematics | support | linear V_c [km/h] | nonlinear V_c [km/h] (sweep bracket) "
+             "| amplitude at the highest speed [mm] |", "|---|---|---:|---:|---:|"]
+    text_figures = []
+    for kinematics in ("paper", "exact"):
+        results = []
+        for support in (SupportKind.TRACK, SupportKind.ROLLERS):
+            _log(f"compare: bifurcation sweep, {support.value}, {kinematics} kinematics",
+                 progress)
+            res = analyse(params.with_support(support), BIFURCATION_SPEEDS.tolist(), "sweep",
+                          "fastsim", kinematics)
+            results.append(res)
+            v_lin = res.linear_critical_speed
+            lin = "-" if v_lin is None else f"{3.6 * v_lin:.1f}"
+            nl = res.nonlinear
+            if nl.speed is None:
+                nonlinear = nl.reason or "none in range"
+            else:
+                bracket = "" if nl.bracket is None else (
+                    f" ({3.6 * nl.bracket[0]:.0f}-{3.6 * nl.bracket[1]:.0f})")
+                nonlinear = f"{3.6 * nl.speed:.1f}{bracket}"
+            top = res.points[-1]
+            amps = [o.amplitude for o in (top.small, top.large) if o is not None]
+            lines.append(f"| {kinematics} | {support.value} | {lin} | {nonlinear} | "
+                         f"{1e3 * max(amps):.2f} |")
+        figure = report.out_dir / f"bifurcation_{kinematics}.png"
+        plot_bifurcation(results, str(figure))
+        report.figures.append(figure)
+        text_figures.append(f"![bifurcation, {kinematics} kinematics]({figure.name})")
+    report.sections.append(
+        "## 6. Nonlinear hunting: bifurcation diagrams (MuJoCo, FASTSIM, flange on)\n\n"
+        f"Speed sweep {BIFURCATION_SPEEDS[0]:.0f}-{BIFURCATION_SPEEDS[-1]:.0f} m/s in "
+        f"{BIFURCATION_SPEEDS[1] - BIFURCATION_SPEEDS[0]:.0f} m/s steps, each speed from a small "
+        "(0.5 mm) and a large (1.5 x flange clearance) lateral disturbance; settled amplitude "
+        "of v (`wheelset_mj.bifurcation`; finer sweeps and the ramp-down method with "
+        "`wheelset-mj bifurcation`). The linear critical speed here is the full-order "
+        "linearisation of the simulation's own force model.\n\n"
+        + "\n".join(lines) + "\n\n" + "\n\n".join(text_figures)
+    )
+
+
 def make_report(
     params: Params,
     out_dir: str | Path,
@@ -324,6 +374,7 @@ def make_report(
         ("linear stability", lambda: section_stability(report, params)),
         ("hunting simulations", lambda: section_hunting(report, params, record, progress)),
         ("contact patches", lambda: section_patches(report, params)),
+        ("nonlinear hunting", lambda: section_bifurcation(report, params, progress)),
     ]
     start = time.perf_counter()
     for index, (name, step) in enumerate(steps, 1):
