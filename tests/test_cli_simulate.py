@@ -61,3 +61,27 @@ def test_sigint_leaves_csv_and_interrupted_status(tmp_path):
     data = np.loadtxt(csv, delimiter=",", skiprows=1)
     assert 10 < data.shape[0] < 500 * 1000
     assert abs(data[-1, 0] - summary["duration"]) < 1e-6  # the last sample is the stop time
+
+
+def test_serve_binds_to_localhost_and_stops_on_ctrl_c(tmp_path):
+    proc = subprocess.Popen(
+        [*CLI, "--duration", "0.2", "--out", str(tmp_path / "s.rrd"), "--serve"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    try:
+        deadline = time.monotonic() + 60.0
+        line = ""
+        while time.monotonic() < deadline:
+            line = proc.stderr.readline()
+            if "serving the rerun web viewer" in line or not line:
+                break
+        assert "http://127.0.0.1:" in line and "0.0.0.0" not in line
+    finally:
+        proc.send_signal(signal.SIGINT)
+        proc.communicate(timeout=30)
+    assert (tmp_path / "s.rrd").is_file()
+
+
+def test_serve_without_out_is_refused():
+    out = run("--serve", "--duration", "0.1")
+    assert out.returncode == 2 and "--serve needs a recording" in out.stderr

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from wheelset_mj.commands.common import dump_json
+from wheelset_mj.errors import ScenarioError
 from wheelset_mj.params import load_params
 from wheelset_mj.scenario import (
     VALID_CREEP_MODELS,
@@ -39,6 +40,11 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument("--dt", type=float, help="time step [s] (default: a safe fraction of the limit)")
     p.add_argument("--no-flange", action="store_true", help="switch flange contact off")
     p.add_argument("--out", metavar="RUN.rrd", help="write a rerun recording")
+    p.add_argument(
+        "--serve",
+        action="store_true",
+        help="also serve the rerun web viewer on 127.0.0.1 (needs --out); Ctrl-C ends it",
+    )
     p.add_argument("--csv", metavar="RUN.csv", help="write the time series as CSV")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(handler=run)
@@ -113,10 +119,14 @@ def run(args: argparse.Namespace) -> int:
     )
     observers: list[Any] = []
     paths: dict[str, str] = {}
+    recorder = None
+    if args.serve and "rrd" not in scenario.outputs:
+        raise ScenarioError("--serve needs a recording: add --out RUN.rrd")
     if "rrd" in scenario.outputs:
         from wheelset_mj.recorder import Recorder
 
-        observers.append(Recorder(scenario.outputs["rrd"]))
+        recorder = Recorder(scenario.outputs["rrd"], serve=args.serve)
+        observers.append(recorder)
         paths["rrd"] = str(Path(scenario.outputs["rrd"]))
     progress, close_progress = _progress_bar(scenario.duration)
     try:
@@ -137,6 +147,10 @@ def run(args: argparse.Namespace) -> int:
         print(dump_json(payload))
     else:
         _print_summary(payload)
+    if recorder is not None and args.serve:
+        print(f"serving the rerun web viewer at {recorder.viewer_url} (Ctrl-C to stop)",
+              file=sys.stderr, flush=True)
+        recorder.wait_for_viewer()
     return 0 if result.status.value == "completed" else 1
 
 
