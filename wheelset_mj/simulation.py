@@ -38,6 +38,7 @@ from typing import Any, Protocol
 
 import mujoco
 import numpy as np
+from numba import njit
 
 from contact_plugin.callback import ContactCallback, installed
 from contact_plugin.creep import CreepModel
@@ -366,6 +367,11 @@ class Simulation:
 
     def _check_state(self, derail: float) -> tuple[RunStatus, str] | None:
         d = self.data
+        if _state_within_limits_nb(
+            d.qpos, d.qvel, d.time, self.frame_speed, derail, RUNAWAY_VELOCITY,
+            RUNAWAY_VERTICAL, RUNAWAY_ROLL,
+        ):
+            return None
         if not (np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))):
             return RunStatus.DIVERGED, f"state became non-finite at t = {d.time:.6g} s"
         pose_rates = np.abs(d.qvel[: Dof.SPIN])
@@ -421,6 +427,25 @@ class Simulation:
             creep_model=self.creep_model.value,
             kinematics=self.kinematics.value,
         )
+
+
+@njit(cache=True)
+def _state_within_limits_nb(  # type: ignore[no-untyped-def]
+    qpos, qvel, time, frame_speed, derail, max_rate, max_vertical, max_roll
+):
+    """True when every check of ``Simulation._check_state`` passes (its fast path)."""
+    for k in range(6):
+        if not (math.isfinite(qpos[k]) and math.isfinite(qvel[k])):
+            return False
+    for k in range(5):
+        if abs(qvel[k]) > max_rate:
+            return False
+    return (
+        abs(qpos[0] - frame_speed * time) <= derail
+        and abs(qpos[1]) <= derail
+        and abs(qpos[2]) <= max_vertical
+        and abs(qpos[4]) <= max_roll
+    )
 
 
 class SampleBuffers:
