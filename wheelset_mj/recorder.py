@@ -127,7 +127,8 @@ SLEEPER_SPACING = 0.6
 SLEEPER_HALF = (0.13, 1.25, 0.1)
 ROLLER_WIDTH = 0.14
 SHAFT_RADIUS = 0.1
-CHUNK_SAMPLES = 2000  # default samples per chunk (2 s of simulated time at 1 kHz)
+CHUNK_SAMPLES = 4000  # default samples per chunk (4 s of simulated time at 1 kHz)
+PATCH_RATE = 5.0  # default contact-patch images per simulated second [Hz]
 FORCE_SCALE = 5e-6  # default arrow length per newton [m/N]: 5 mm per kN
 ELLIPSE_SCALE = 10.0  # default magnification of the drawn contact ellipses [-]
 PATCH_PIXELS = 64
@@ -714,12 +715,12 @@ class Recorder:
     """Write a run to an .rrd file (a ``RunObserver``; see the module docstring).
 
     path            the .rrd file (overwritten)
-    patch_rate      contact-patch images per simulated second [Hz], >= 0 (0 disables them)
+    patch_rate      contact-patch images per simulated second [Hz], >= 0 (0 disables them);
+                    default 5 Hz (a pair of images costs about 60 us)
     chunk_samples   samples per chunk sent, >= 1: a kill -9 loses at most the samples of one
                     chunk; a Ctrl-C or ``sim.stop()`` loses nothing (``finish`` sends the rest).
-                    Default 2000 (2 s at the default 1 kHz sample rate): a chunk costs about
-                    2-3 ms whatever its size, so 500 samples cost about 3 us per 10 us step
-                    against 1.5 us for 2000 (scripts/bench_recorder.py)
+                    Default 4000 (4 s at the default 1 kHz sample rate): a chunk costs about
+                    1 ms plus 0.5 us per sample (scripts/bench_recorder.py)
     serve           also serve the web viewer on 127.0.0.1 (see ``viewer_url``; ``close()``)
     application_id  rerun application id
     force_scale     arrow length per newton [m/N], default 5e-6 (5 mm per kN)
@@ -734,7 +735,7 @@ class Recorder:
         self,
         path: str | Path,
         *,
-        patch_rate: float = 10.0,
+        patch_rate: float = PATCH_RATE,
         chunk_samples: int = CHUNK_SAMPLES,
         serve: bool = False,
         application_id: str = "wheelset_mj",
@@ -1138,7 +1139,7 @@ def record_result(
     path: str | Path,
     params: Params,
     *,
-    patch_rate: float = 10.0,
+    patch_rate: float = PATCH_RATE,
     chunk_samples: int = CHUNK_SAMPLES,
     application_id: str = "wheelset_mj",
     force_scale: float = FORCE_SCALE,
