@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import Enum
-from typing import Protocol, runtime_checkable
+from typing import ClassVar, Protocol, runtime_checkable
 
 from numba import njit
 
@@ -183,37 +183,36 @@ def creep_forces_nb(
 
 
 @dataclass(frozen=True)
-class KalkerLinear:
-    """Kalker's linear theory (Tx = -f11 vx, Ty = -f22 vy - f23 phi, Mz = f23 vy - f33 phi)."""
+class _ClosedFormLaw:
+    """A law given in closed form by the Kalker coefficients (no grid); ``_code`` selects it."""
 
     youngs_modulus: float  # E [Pa]
     poisson_ratio: float  # nu [-]
-
-    def forces(
-        self, semi_axis_a: float, semi_axis_b: float, normal_load: float,
-        friction_coefficient: float, creepage_x: float, creepage_y: float, spin: float,
-    ) -> CreepForces:
-        """See ``CreepForceModel.forces``; mu is validated but not used (no saturation)."""
-        return _call(MODEL_LINEAR, self.youngs_modulus, self.poisson_ratio, 1, 1, False,
-                     semi_axis_a, semi_axis_b, normal_load, friction_coefficient,
-                     creepage_x, creepage_y, spin)
-
-
-@dataclass(frozen=True)
-class SaturatedLinear:
-    """The linear law saturated toward mu N (Shen, Hedrick, Elkins 1983)."""
-
-    youngs_modulus: float  # E [Pa]
-    poisson_ratio: float  # nu [-]
+    _code: ClassVar[int] = MODEL_LINEAR
 
     def forces(
         self, semi_axis_a: float, semi_axis_b: float, normal_load: float,
         friction_coefficient: float, creepage_x: float, creepage_y: float, spin: float,
     ) -> CreepForces:
         """See ``CreepForceModel.forces``."""
-        return _call(MODEL_SATURATED, self.youngs_modulus, self.poisson_ratio, 1, 1, False,
+        return _call(self._code, self.youngs_modulus, self.poisson_ratio, 1, 1, False,
                      semi_axis_a, semi_axis_b, normal_load, friction_coefficient,
                      creepage_x, creepage_y, spin)
+
+
+@dataclass(frozen=True)
+class KalkerLinear(_ClosedFormLaw):
+    """Kalker's linear theory (Tx = -f11 vx, Ty = -f22 vy - f23 phi, Mz = f23 vy - f33 phi);
+    mu is validated but not used (no saturation)."""
+
+    _code: ClassVar[int] = MODEL_LINEAR
+
+
+@dataclass(frozen=True)
+class SaturatedLinear(_ClosedFormLaw):
+    """The linear law saturated toward mu N (Shen, Hedrick, Elkins 1983)."""
+
+    _code: ClassVar[int] = MODEL_SATURATED
 
 
 @dataclass(frozen=True)

@@ -73,6 +73,7 @@ from wheelset_mj.geometry_exact import (
     exact_search,
     exact_search_reference,
     spin_free_frame,
+    write_contact_frame,
 )
 from wheelset_mj.geometry_paper import PaperCoefficients, paper_coefficients
 from wheelset_mj.kinematics import creepage_kernel, creepage_reference
@@ -207,29 +208,7 @@ def paper_contact_kernel(centre, rot, linvel, angvel, side, gp, speed, out):  # 
         - 0.5 * gp[G_C0] * v * v
         + 0.5 * gp[G_D0] * psi * psi
     )
-    txx = 1.0 - nx * nx
-    txy = -nx * ny
-    txz = -nx * nz
-    nt = math.sqrt(txx * txx + txy * txy + txz * txz)
-    txx /= nt
-    txy /= nt
-    txz /= nt
-    out[OUT_P] = px
-    out[OUT_P + 1] = py
-    out[OUT_P + 2] = pz
-    out[OUT_N] = nx
-    out[OUT_N + 1] = ny
-    out[OUT_N + 2] = nz
-    out[OUT_TX] = txx
-    out[OUT_TX + 1] = txy
-    out[OUT_TX + 2] = txz
-    out[OUT_TY] = ny * txz - nz * txy
-    out[OUT_TY + 1] = nz * txx - nx * txz
-    out[OUT_TY + 2] = nx * txy - ny * txx
-    out[OUT_Q] = px - gap * nx
-    out[OUT_Q + 1] = py - gap * ny
-    out[OUT_Q + 2] = pz - gap * nz
-    out[OUT_GAP] = gap
+    write_contact_frame(px, py, pz, nx, ny, nz, gap, out)
     out[OUT_RW] = r_j
     out[OUT_SUPPORT_DR] = r0 - r_j
     curv = kappa / (1.0 + kappa * (r0 - r_j))

@@ -209,6 +209,42 @@ def exact_search(centre, rot_in, side, gp, warm, out):  # type: ignore[no-untype
 
 
 @njit(cache=True)
+def write_contact_frame(px, py, pz, nx, ny, nz, gap, out):  # type: ignore[no-untyped-def]
+    """Write the wheel point P, the unit normal n, the contact frame and the support point
+    ``Q = P - gap n`` and the gap into ``out``; return (t_x, t_y) as six floats.
+
+    ``t_x`` is the world x axis projected on the tangent plane, ``t_y = n x t_x``.
+    """
+    txx = 1.0 - nx * nx
+    txy = -nx * ny
+    txz = -nx * nz
+    nt = math.sqrt(txx * txx + txy * txy + txz * txz)
+    txx /= nt
+    txy /= nt
+    txz /= nt
+    tyx = ny * txz - nz * txy
+    tyy = nz * txx - nx * txz
+    tyz = nx * txy - ny * txx
+    out[OUT_P] = px
+    out[OUT_P + 1] = py
+    out[OUT_P + 2] = pz
+    out[OUT_N] = nx
+    out[OUT_N + 1] = ny
+    out[OUT_N + 2] = nz
+    out[OUT_TX] = txx
+    out[OUT_TX + 1] = txy
+    out[OUT_TX + 2] = txz
+    out[OUT_TY] = tyx
+    out[OUT_TY + 1] = tyy
+    out[OUT_TY + 2] = tyz
+    out[OUT_Q] = px - gap * nx
+    out[OUT_Q + 1] = py - gap * ny
+    out[OUT_Q + 2] = pz - gap * nz
+    out[OUT_GAP] = gap
+    return txx, txy, txz, tyx, tyy, tyz
+
+
+@njit(cache=True)
 def _fill_geometry(centre, rot, sg, gp, s, th, out):  # type: ignore[no-untyped-def]
     r0 = gp[G_R0]
     a0 = gp[G_A0]
@@ -227,17 +263,7 @@ def _fill_geometry(centre, rot, sg, gp, s, th, out):  # type: ignore[no-untyped-
     _d2, _a, _b, _c, _e, _f, _g, _h, _i, _j, _k, dr_q, inv_rho_q = _support_field(
         qx, qy, qz, sg, gp
     )
-    # contact frame: t_x = e_x projected on the tangent plane, t_y = n x t_x
-    txx = 1.0 - nx * nx
-    txy = -nx * ny
-    txz = -nx * nz
-    nt = math.sqrt(txx * txx + txy * txy + txz * txz)
-    txx /= nt
-    txy /= nt
-    txz /= nt
-    tyx = ny * txz - nz * txy
-    tyy = nz * txx - nx * txz
-    tyz = nx * txy - ny * txx
+    txx, txy, txz, tyx, tyy, tyz = write_contact_frame(px, py, pz, nx, ny, nz, d, out)
     # curvature tensors on (t_x, t_y)
     ux, uy, uz = _rotate(rot, ct, 0.0, st)  # wheel parallel direction (unit)
     kw = gp[G_COS] / rho
@@ -262,22 +288,6 @@ def _fill_geometry(centre, rot, sg, gp, s, th, out):  # type: ignore[no-untyped-
     else:
         a_cap = 0.5 * (mean + rad)
         b_cap = 0.5 * (mean - rad)
-    out[OUT_P] = px
-    out[OUT_P + 1] = py
-    out[OUT_P + 2] = pz
-    out[OUT_N] = nx
-    out[OUT_N + 1] = ny
-    out[OUT_N + 2] = nz
-    out[OUT_TX] = txx
-    out[OUT_TX + 1] = txy
-    out[OUT_TX + 2] = txz
-    out[OUT_TY] = tyx
-    out[OUT_TY + 1] = tyy
-    out[OUT_TY + 2] = tyz
-    out[OUT_Q] = qx
-    out[OUT_Q + 1] = qy
-    out[OUT_Q + 2] = qz
-    out[OUT_GAP] = d
     out[OUT_RW] = rho
     out[OUT_SUPPORT_DR] = dr_q
     out[OUT_SUPPORT_CURV] = inv_rho_q
