@@ -129,6 +129,7 @@ ROLLER_WIDTH = 0.14
 SHAFT_RADIUS = 0.1
 CHUNK_SAMPLES = 4000  # default samples per chunk (4 s of simulated time at 1 kHz)
 PATCH_RATE = 5.0  # default contact-patch images per simulated second [Hz]
+SERIES_RATE = 250.0  # default time-series rows per simulated second [Hz] (None: every sample)
 FORCE_SCALE = 5e-6  # default arrow length per newton [m/N]: 5 mm per kN
 ELLIPSE_SCALE = 10.0  # default magnification of the drawn contact ellipses [-]
 PATCH_PIXELS = 64
@@ -715,6 +716,8 @@ class Recorder:
     """Write a run to an .rrd file (a ``RunObserver``; see the module docstring).
 
     path            the .rrd file (overwritten)
+    series_rate     time-series rows per simulated second [Hz] (default 250: 50 per cycle of
+                    5 Hz hunting), or None for every sample of the run
     patch_rate      contact-patch images per simulated second [Hz], >= 0 (0 disables them);
                     default 5 Hz (a pair of images costs about 60 us)
     chunk_samples   samples per chunk sent, >= 1: a kill -9 loses at most the samples of one
@@ -743,9 +746,12 @@ class Recorder:
         ellipse_scale: float = ELLIPSE_SCALE,
         patch_grid: tuple[int, int] = (32, 32),
         scene_rate: float = 100.0,
+        series_rate: float | None = SERIES_RATE,
         grpc_port: int = 0,
         web_port: int = 0,
     ) -> None:
+        if series_rate is not None and not (math.isfinite(series_rate) and series_rate > 0.0):
+            raise ValueError(f"series_rate must be None or a number > 0 [Hz], got {series_rate!r}")
         if not (math.isfinite(patch_rate) and patch_rate >= 0.0):
             raise ValueError(f"patch_rate must be a finite number >= 0 [Hz], got {patch_rate!r}")
         if not (math.isfinite(scene_rate) and scene_rate > 0.0):
@@ -765,6 +771,7 @@ class Recorder:
         self.ellipse_scale = float(ellipse_scale)
         self.patch_grid = (int(patch_grid[0]), int(patch_grid[1]))
         self.scene_rate = float(scene_rate)
+        self.series_rate = None if series_rate is None else float(series_rate)
         self.grpc_port = int(grpc_port)
         self.web_port = int(web_port)
         self.viewer_url: str | None = None
@@ -777,6 +784,7 @@ class Recorder:
         self._next_patch = 0.0  # index of the next patch image (time x patch_rate)
         self._patch_threshold = 0.0 if self.patch_rate > 0.0 else math.inf  # its time [s]
         self._last_scene_tick = -1.0  # index (time x scene_rate) of the last scene row sent
+        self._last_series_tick = -1.0  # index (time x series_rate) of the last series row sent
         self._patches: list[tuple[int, list[np.ndarray]]] = []  # (sample index, 4 images)
         self._rasters: dict[float, PatchRaster] = {}
         nx, ny = self.patch_grid
@@ -818,6 +826,7 @@ class Recorder:
         self._next_patch = 0.0
         self._patch_threshold = 0.0 if self.patch_rate > 0.0 else math.inf
         self._last_scene_tick = -1.0
+        self._last_series_tick = -1.0
         self._patches = []
         self.path.parent.mkdir(parents=True, exist_ok=True)
         rec = rr.RecordingStream(self.application_id, send_properties=True)
@@ -955,9 +964,11 @@ class Recorder:
             return
         assert self._params is not None
         f = _sample_fields(self._params.support.kind)
-        t = np.asarray(time[i0:i1], dtype=np.float64)
-        q = np.asarray(qpos[i0:i1])
-        w = np.asarray(wheels[i0:i1])
+        keep = self._series_rows(np.asarray(time[i0:i1], dtype=np.float64), i0, final)
+        t = np.asarray(time[i0:i1], dtype=np.float64)[keep]
+        q = np.asarray(qpos[i0:i1])[keep]
+        w = np.asarray(wheels[i0:i1])[keep]
+        spin = np.asarray(spin_rate[i0:i1])[keep]
         n = t.size
         cols: list[tuple[pa.Field, pa.Array]] = [(_TIME_FIELD, _time_array(t))]
         # Scene rows: the first sample at or after each multiple of 1 / scene_rate.
@@ -976,12 +987,30 @@ class Recorder:
             if not np.all(np.isnan(values)):
                 cols.append((f[entity], _scalar_lists(values, f[entity], offsets)))
         entity = SPIN_RATE_SERIES[0]
-        cols.append((f[entity], _scalar_lists(np.asarray(spin_rate[i0:i1]), f[entity], offsets)))
-        self._patch_columns(cols, i0, i1, n)
+        cols.append((f[entity], _scalar_lists(spin, f[entity], offsets)))
+        self._patch_columns(cols, i0, i1, keep)
         batch = pa.RecordBatch.from_arrays([c for _, c in cols],
                                            schema=pa.schema([fl for fl, _ in cols]))
         rr.send_record_batch(batch, recording=self.recording, index=TIMELINE)
         self._flushed = i1
+
+    def _series_rows(self, t: np.ndarray, i0: int, final: bool) -> np.ndarray:
+        """Rows of a chunk that are logged: the first sample at or after each multiple of
+        1 / series_rate (every sample if ``series_rate`` is None), every sample holding a patch
+        image, and the run's last sample when ``final``."""
+        if self.series_rate is None:
+            return np.arange(t.size)
+        tick = np.floor(t * self.series_rate + 1e-6)
+        due = tick > np.concatenate([[self._last_series_tick], tick[:-1]])
+        for k, _ in self._patches:
+            if i0 <= k < i0 + t.size:
+                due[k - i0] = True
+        if final and t.size:
+            due[-1] = True
+        rows = np.flatnonzero(due)
+        if rows.size:
+            self._last_series_tick = float(tick[rows[-1]])
+        return rows
 
     def _scene_columns(
         self,
@@ -1100,16 +1129,18 @@ class Recorder:
         return raster
 
     def _patch_columns(
-        self, cols: list[tuple[pa.Field, pa.Array]], i0: int, i1: int, n: int
+        self, cols: list[tuple[pa.Field, pa.Array]], i0: int, i1: int, keep: np.ndarray
     ) -> None:
-        """The patch images taken at samples in [i0, i1), as columns of that chunk."""
+        """The patch images taken at samples in [i0, i1), as columns of that chunk, whose
+        logged rows are the samples ``i0 + keep`` (``_series_rows`` keeps every patch row)."""
         if not self._patches:
             return
         taken = [(k, ims) for k, ims in self._patches if i0 <= k < i1]
         self._patches = [(k, ims) for k, ims in self._patches if not i0 <= k < i1]
         if not taken:
             return
-        rows = np.array([k - i0 for k, _ in taken])
+        n = keep.size
+        rows = np.searchsorted(keep, np.array([k - i0 for k, _ in taken]))
         for e, entity in enumerate(PATCH_ENTITIES):
             field = _patch_fields()[entity]
             cols.append((field, _image_lists([ims[e] for _, ims in taken], field, rows, n)))
@@ -1144,8 +1175,10 @@ def record_result(
     application_id: str = "wheelset_mj",
     force_scale: float = FORCE_SCALE,
     ellipse_scale: float = ELLIPSE_SCALE,
+    series_rate: float | None = None,
 ) -> Path:
     """Write a finished ``Result`` to ``path`` with the same layout as ``Recorder``; returns it.
+    Every sample by default (``series_rate=None``: no run to slow down here).
 
     The spin angle theta is the trapezoidal integral of ``result.spin_rate`` from 0. Columns a
     Result lacks (force vectors, normals, semi-axes) are NaN, so their arrows, ellipses and
@@ -1165,6 +1198,7 @@ def record_result(
         if col is not None:
             wheels[:, :, col] = values
     rec = Recorder(path, patch_rate=patch_rate, chunk_samples=chunk_samples,
+                   series_rate=series_rate,
                    application_id=application_id, force_scale=force_scale,
                    ellipse_scale=ellipse_scale)
     rec.open(params, result.speed, description=(

@@ -47,6 +47,7 @@ from wheelset_mj.params import SupportKind, reference_params  # noqa: E402
 from wheelset_mj.recorder import (  # noqa: E402
     ELLIPSE_SCALE,
     FORCE_SCALE,
+    SERIES_RATE,
     TIMELINE,
     Recorder,
     contact_frames,
@@ -131,6 +132,7 @@ def _fake_run(path: Path, n: int, rate: float = 1000.0, support: str = "track",
     simulation does, then ``finish``)."""
     params = reference_params().with_support(support)
     sim = _FakeSim(params, _Samples(n))
+    recorder_kwargs.setdefault("series_rate", None)  # every sample, unless a test decimates
     rec = Recorder(path, **recorder_kwargs)
     kept = 0
     status = SimpleNamespace(value="completed")
@@ -328,7 +330,7 @@ def test_killed_process_leaves_readable_chunks(tmp_path: Path) -> None:
         import test_recorder as t
         params = t.reference_params()
         sim = t._FakeSim(params, t._Samples(2000))
-        rec = t.Recorder({str(path)!r}, chunk_samples=500)
+        rec = t.Recorder({str(path)!r}, chunk_samples=500, series_rate=None)
         rec.start(sim)
         for k in range(1100):
             t._fill(sim.samples, k, k / 1000.0, params)
@@ -403,7 +405,8 @@ def test_real_run_recording_equals_result(tmp_path: Path, support: str) -> None:
     the last logged wheelset rotation equals MuJoCo's body quaternion at the end of the run."""
     sim = _simulation(support)
     path = tmp_path / f"{support}.rrd"
-    result = sim.run(0.5, initial_lateral=1e-3, observers=(Recorder(path, chunk_samples=100),))
+    recorder = Recorder(path, chunk_samples=100, series_rate=None)
+    result = sim.run(0.5, initial_lateral=1e-3, observers=(recorder,))
     assert result.status.value == "completed"
     chunks = _read(path)
     n = result.time.size
@@ -452,7 +455,7 @@ def test_real_run_stopped_by_observer_keeps_data_to_stop(tmp_path: Path) -> None
     sim = _simulation()
     path = tmp_path / "stopped.rrd"
     result = sim.run(1.0, initial_lateral=1e-3,
-                     observers=(Recorder(path, chunk_samples=250), Stopper()))
+                     observers=(Recorder(path, chunk_samples=250, series_rate=None), Stopper()))
     assert result.status.value == "interrupted"
     assert result.time.size == 334
     chunks = _read(path)
@@ -538,8 +541,9 @@ def test_patch_paint_kernel_equals_reference() -> None:
 
 def test_sigint_during_simulate_out_leaves_readable_recording(tmp_path: Path) -> None:
     """``wheelset-mj simulate --out`` interrupted by SIGINT mid-run (issue 6 acceptance): the
-    recording reads back with every sample up to the interruption, the last one equal to the
-    CSV's last row, and the status "interrupted"."""
+    recording reads back with the series (at the recorder's default series rate) up to the
+    interruption, without gaps, its last row equal to the CSV's last row, and the status
+    "interrupted"."""
     import time
 
     rrd, csv = tmp_path / "run.rrd", tmp_path / "run.csv"
@@ -566,7 +570,24 @@ def test_sigint_during_simulate_out_leaves_readable_recording(tmp_path: Path) ->
     if csv.exists():  # the CSV (written with 10 significant digits) holds the same samples
         data = np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)
         header = csv.read_text().splitlines()[0].split(",")
-        assert tt.size == data.shape[0]
+        assert abs(tt[-1] - data[-1, 0]) < 1e-9  # the last sample is always logged
         last = data[-1, header.index("lateral")]
         assert abs(vv[-1][0] - last) <= 1e-9 * abs(last) + 1e-15
-    np.testing.assert_allclose(np.diff(tt), 1e-3, atol=1e-9)  # no gap: every kept sample
+    assert np.all(np.diff(tt) <= 1.0 / SERIES_RATE + 1e-9)  # no gap up to the interruption
+
+
+def test_default_series_rate_logs_every_fourth_millisecond_and_the_patches(
+    tmp_path: Path,
+) -> None:
+    """With the default series rate (250 Hz) a 1 kHz run logs the first sample at or after
+    each multiple of 4 ms, every sample holding a patch image, and the last sample; the values
+    equal the samples' at those times."""
+    path = tmp_path / "decimated.rrd"
+    n = 1234
+    sim = _fake_run(path, n, chunk_samples=500, series_rate=SERIES_RATE, patch_rate=10.0)
+    s = sim.samples
+    tt, vv = _series(_read(path), "/series/pose/lateral", "Scalars:scalars")
+    expected = sorted({*range(0, n, 4), *range(0, n, 100), n - 1})  # 250 Hz, 10 Hz patches
+    np.testing.assert_allclose(tt, s.time[expected], atol=1e-12)
+    for k in (0, expected[50], n - 1):
+        assert _at(tt, vv, s.time[k]) == [s.qpos[k, Dof.LATERAL]]
