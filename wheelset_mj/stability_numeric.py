@@ -347,24 +347,35 @@ class FullOrderModel:
     symmetric (u, w, chi) subsystems; the first holds hunting. The roll phi is a coordinate here
     (the Hertz springs set it), not the constraint ``A0 v``. Per speed V: the static height w0
     where the two normal forces carry P = m g + extra_axle_load (Newton), then central
-    differences of the generalised forces of ``forces.wheel_forces_nb`` (Kalker linear law with
-    the per-wheel N-dependent patch, contact damping, contact frame t_x = world x projected, so
-    compare with ``ContactFrame.TRACK``): ``Q_v = sum F_y``, ``Q_psi = M . e_z``,
-    ``Q_phi = M . (Rz(psi) e_x)``, M the moment about the centre. Added: the suspension
-    (``ky``, ``2 kx b^2`` and dampers, as in the closed form) and the gyroscopic forces
+    differences of the generalised forces of ``forces.wheel_forces_nb``: ``Q_v = sum F_y``,
+    ``Q_psi = M . e_z``, ``Q_phi = M . (Rz(psi) e_x)``, M the moment about the centre. The
+    creep law is Kalker's linear law by default; ``creep_model`` "fastsim" or "saturated"
+    linearises that law about the spinning equilibrium instead, as the simulation sees it. The
+    patch is per wheel and N-dependent, with the contact damping, and the contact frame's t_x is
+    world x projected (compare with ``ContactFrame.TRACK``). Added: the suspension (``ky``,
+    ``2 kx b^2`` and dampers, as in the closed form) and the gyroscopic forces
     ``Q_psi = -Iy Omega phi'``, ``Q_phi = +Iy Omega psi'`` (Omega = V / r0). Mass
     ``diag(m, I, I)``. State ``(v, psi, phi, v', psi', phi')``. The flange spring is off
     (linear model).
     """
 
-    def __init__(self, params: Params, kinematics: Kinematics | str, step: float = 1e-8) -> None:
+    def __init__(
+        self,
+        params: Params,
+        kinematics: Kinematics | str,
+        step: float = 1e-8,
+        creep_model: str = "linear",
+        fastsim_grid: tuple[int, int] = (20, 20),
+    ) -> None:
         from wheelset_mj.forces import CreepModel, GeometryModel, build_contact_setup
 
         kin = kinematics if isinstance(kinematics, Kinematics) else Kinematics(str(kinematics))
+        law = CreepModel(creep_model)
         self.params = params
-        self.label = f"{params.support.kind.value}/{kin.value}/full-order"
+        suffix = "" if law is CreepModel.LINEAR else f", {law.value}"
+        self.label = f"{params.support.kind.value}/{kin.value}/full-order{suffix}"
         self._setup = build_contact_setup(
-            params, 1.0, CreepModel.LINEAR, GeometryModel(kin.value), flange=False
+            params, 1.0, law, GeometryModel(kin.value), flange=False, fastsim_grid=fastsim_grid
         )
         self._step = step
         self._warm = np.array(self._setup.warm_start, dtype=float)

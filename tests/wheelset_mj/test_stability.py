@@ -330,3 +330,21 @@ def test_full_order_elastic_force_model_agrees_with_closed_form(ref, support, ki
     at_f = least_damped(fo.model, cf.critical.speed)
     assert at_f.frequency == pytest.approx(at_c.frequency, rel=1e-2)
     assert fo.to_dict()["matrices"] is None
+
+
+@pytest.mark.parametrize("creep_model", ["fastsim", "saturated"])
+def test_full_order_linearisation_of_other_laws_matches_kalker(creep_model):
+    """Linearised about the spinning equilibrium, FASTSIM (three flexibilities fitted to C11,
+    C22, C23) and the saturated law (whose small-creep limit is Kalker's) give the linear
+    critical speed of Kalker's law within 0.5 %: what separates their nonlinear onsets from it
+    is finite-amplitude (partial slip), not their linear parts."""
+    from wheelset_mj.params import reference_params
+    from wheelset_mj.stability import critical_speed, parse_speed_range
+    from wheelset_mj.stability_numeric import FullOrderModel
+
+    params = reference_params().with_support("track")
+    speeds = parse_speed_range("40:120:2")
+    kalker = critical_speed(FullOrderModel(params, "exact"), speeds).speed
+    other = critical_speed(FullOrderModel(params, "exact", creep_model=creep_model), speeds).speed
+    assert kalker is not None and other is not None
+    assert other == pytest.approx(kalker, rel=5e-3)
