@@ -63,8 +63,6 @@ from wheelset_mj.geometry_exact import OUT_VY as GEO_VY
 from wheelset_mj.kinematics import relative_velocity_nb, relative_velocity_reference
 from wheelset_mj.params import Params
 
-__all__ = ["GeometryModel", "CreepModel"]
-
 NORMAL_DAMPING_RATIO = 0.1  # zeta of the vertical bounce mode on the Hertz springs [-]
 
 # ---- packed contact-law parameters (float64 array) ------------------------------------------
