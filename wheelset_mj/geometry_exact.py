@@ -146,6 +146,17 @@ def _rotate(f, x, y, z):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
+def _wheel_point(centre, rot, sg, gp, s, th):  # type: ignore[no-untyped-def]
+    """World point P(s, theta) of the cone of side sg (module docstring), with its radius rho
+    = r0 - s tan(gamma0) and sin, cos of theta."""
+    rho = gp[G_R0] - gp[G_TAN] * s
+    st = math.sin(th)
+    ct = math.cos(th)
+    px, py, pz = _rotate(rot, rho * st, sg * (gp[G_A0] + s), -rho * ct)
+    return px + centre[0], py + centre[1], pz + centre[2], rho, st, ct
+
+
+@njit(cache=True)
 def exact_search(centre, rot_in, side, gp, warm, out):  # type: ignore[no-untyped-def]
     """Exact contact of wheel ``side`` (0 right, 1 left); fills ``out[0:25]`` and OUT_ITER.
 
@@ -158,19 +169,12 @@ def exact_search(centre, rot_in, side, gp, warm, out):  # type: ignore[no-untype
     sg = -1.0 if side == 0 else 1.0
     rot = spin_free_frame(rot_in)
     r0 = gp[G_R0]
-    a0 = gp[G_A0]
     t = gp[G_TAN]
     s = warm[0]
     th = warm[1]
     iters = -_MAX_ITER
     for it in range(_MAX_ITER):
-        rho = r0 - t * s
-        st = math.sin(th)
-        ct = math.cos(th)
-        px, py, pz = _rotate(rot, rho * st, sg * (a0 + s), -rho * ct)
-        px += centre[0]
-        py += centre[1]
-        pz += centre[2]
+        px, py, pz, rho, st, ct = _wheel_point(centre, rot, sg, gp, s, th)
         _d, nx, ny, nz, bx, by, bz, etx, etz, hb, ht, _q, _ir = _support_field(px, py, pz, sg, gp)
         sx, sy, sz = _rotate(rot, -t * st, sg, t * ct)  # P_s
         tx, ty, tz = _rotate(rot, rho * ct, 0.0, rho * st)  # P_theta
@@ -246,16 +250,8 @@ def write_contact_frame(px, py, pz, nx, ny, nz, gap, out):  # type: ignore[no-un
 
 @njit(cache=True)
 def _fill_geometry(centre, rot, sg, gp, s, th, out):  # type: ignore[no-untyped-def]
-    r0 = gp[G_R0]
     a0 = gp[G_A0]
-    t = gp[G_TAN]
-    rho = r0 - t * s
-    st = math.sin(th)
-    ct = math.cos(th)
-    px, py, pz = _rotate(rot, rho * st, sg * (a0 + s), -rho * ct)
-    px += centre[0]
-    py += centre[1]
-    pz += centre[2]
+    px, py, pz, rho, st, ct = _wheel_point(centre, rot, sg, gp, s, th)
     d, nx, ny, nz, bx, by, bz, etx, etz, _hb, _ht, _q, _ir = _support_field(px, py, pz, sg, gp)
     qx = px - d * nx
     qy = py - d * ny
