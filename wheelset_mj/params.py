@@ -16,7 +16,7 @@ from enum import Enum
 from pathlib import Path
 from typing import Any
 
-from wheelset_mj.errors import ParameterError
+from wheelset_mj.errors import ParameterError, WheelsetError
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 PARAMS_DIR = REPO_ROOT / "models" / "params"
@@ -299,16 +299,22 @@ def params_from_dict(raw: dict[str, Any], source: str = "<dict>") -> Params:
     return Params(source=source, **built)
 
 
+def read_toml_file(
+    path: Path, what: str, error: type[WheelsetError] = ParameterError
+) -> dict[str, Any]:
+    """The TOML table in ``path``, or ``error`` saying the ``what`` file is missing or invalid."""
+    if not path.is_file():
+        raise error(f"{what} file not found: {path} (pass an existing TOML file)")
+    try:
+        return tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{path}: not valid TOML ({exc})") from None
+
+
 def load_params(path: str | Path | None = None) -> Params:
     """Load and validate a TOML parameter set (default: the reference set paper_dicone.toml)."""
     path = Path(path) if path is not None else REFERENCE_PARAMS
-    if not path.is_file():
-        raise ParameterError(f"parameter file not found: {path} (pass an existing TOML file)")
-    try:
-        raw = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise ParameterError(f"{path}: not valid TOML ({exc})") from None
-    return params_from_dict(raw, source=str(path))
+    return params_from_dict(read_toml_file(path, "parameter"), source=str(path))
 
 
 def reference_params() -> Params:

@@ -25,12 +25,12 @@ An unknown key is a ``ScenarioError`` that names it and lists the valid ones.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
 from wheelset_mj.errors import ScenarioError
+from wheelset_mj.params import read_toml_file
 
 VALID_CREEP_MODELS = ("linear", "fastsim", "saturated")
 VALID_KINEMATICS = ("exact", "paper")
@@ -138,10 +138,5 @@ def scenario_from_dict(raw: dict[str, Any], base_dir: Path | None = None) -> Sce
 def load_scenario(path: str | Path) -> Scenario:
     """Load and validate a scenario TOML file."""
     path = Path(path)
-    if not path.is_file():
-        raise ScenarioError(f"scenario file not found: {path} (pass an existing TOML file)")
-    try:
-        raw = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"{path}: not valid TOML ({exc})") from None
+    raw = read_toml_file(path, "scenario", ScenarioError)
     return scenario_from_dict(raw, base_dir=path.parent)
