@@ -56,6 +56,17 @@ def _log(message: str, progress: Callable[[str], None] | None) -> None:
         progress(message)
 
 
+def _save_figure(report: Report, fig: Any, name: str, dpi: int) -> None:
+    """Write a matplotlib figure into the report folder, close it, list it."""
+    import matplotlib.pyplot as plt
+
+    path = report.out_dir / name
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    report.figures.append(path)
+
+
 def section_tables(report: Report, params: Params) -> None:
     """Section 1: the paper's Tables 1-4."""
     from wheelset_mj.paper_tables import paper_tables, tables_markdown
@@ -233,16 +244,13 @@ def section_hunting(report: Report, params: Params, record: bool,
     ax.set_title(f"Hunting at {speed:.1f} m/s ({3.6 * speed:.0f} km/h), FASTSIM, flange on")
     ax.grid(True, alpha=0.3)
     ax.legend()
-    figure = report.out_dir / "hunting.png"
-    fig.tight_layout()
-    fig.savefig(figure, dpi=120)
-    plt.close(fig)
-    report.figures.append(figure)
+    _save_figure(report, fig, "hunting.png", dpi=120)
     report.sections.append(
         "## 4. Hunting time histories (MuJoCo)\n\n"
         f"A 1 mm lateral disturbance at {speed:.1f} m/s ({3.6 * speed:.0f} km/h), between the "
         "rollers' linear critical speed with the paper's kinematics and the track's; FASTSIM "
-        "20x20, flange contact at 7 mm.\n\n" + "\n".join(lines) + "\n\n![hunting](hunting.png)"
+        f"20x20, flange contact beyond {1e3 * params.flange.clearance:g} mm.\n\n"
+        + "\n".join(lines) + "\n\n![hunting](hunting.png)"
     )
 
 
@@ -291,11 +299,7 @@ def section_patches(report: Report, params: Params) -> None:
                          f"{res.adhesion_fraction:.3f} | {abs(res.tx) / 1e3:.3f} | "
                          f"{abs(res.ty) / 1e3:.3f} |")
             col += 1
-    fig.tight_layout()
-    figure = report.out_dir / "contact_patches.png"
-    fig.savefig(figure, dpi=110)
-    plt.close(fig)
-    report.figures.append(figure)
+    _save_figure(report, fig, "contact_patches.png", dpi=110)
     report.sections.append(
         "## 5. Contact patches (FASTSIM, like the paper's Figs 8-9)\n\n"
         f"vx = vy = {TABLES_CREEPAGE:g}, spin of the support, mu = "
