@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import os
+import sys
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
@@ -66,17 +68,72 @@ def layout_items(root: Path = PACKAGE) -> list[str]:
     return items
 
 
+def _source_digest(root: Path) -> str:
+    """A digest of the raw text of every ``.py`` file under ``root`` (names and contents)."""
+    digest = hashlib.sha256()
+    for path in sorted(root.rglob("*.py")):
+        digest.update(path.relative_to(root).as_posix().encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+MEMO_NAME = "layout_hash.txt"  # in the package's __pycache__: "<source digest> <layout hash>"
+
+
 @cache
-def layout_hash() -> str:
-    """The digest of ``layout_items()`` of this package (computed once per process)."""
-    return hashlib.sha256("\n".join(layout_items()).encode()).hexdigest()
+def layout_hash(root: Path = PACKAGE) -> str:
+    """The digest of ``layout_items(root)`` (computed once per process).
+
+    Parsing every module is the slow part, so the result is kept in ``__pycache__/MEMO_NAME``
+    beside the source digest it was computed from; a process whose sources have the same
+    digest reads it back (any edit, even a comment, computes it again). An unwritable folder
+    only costs the parse.
+    """
+    source = _source_digest(root)
+    memo = root / "__pycache__" / MEMO_NAME
+    try:
+        saved_source, saved_hash = memo.read_text(encoding="ascii").split()
+        if saved_source == source and len(saved_hash) == 64:
+            return saved_hash
+    except (OSError, ValueError):
+        pass
+    value = hashlib.sha256("\n".join(layout_items(root)).encode()).hexdigest()
+    try:
+        memo.parent.mkdir(exist_ok=True)
+        scratch = memo.with_suffix(f".{os.getpid()}.tmp")
+        scratch.write_text(f"{source} {value}\n", encoding="ascii")
+        scratch.replace(memo)
+    except OSError:
+        pass
+    return value
+
+
+COMPILING_NOTICE = (
+    "contact_plugin: compiling the contact kernels for this machine (once after an install or "
+    "an update; later processes load them from the cache)"
+)
+_told: list[bool] = []
+
+
+def _tell_compiling() -> None:
+    """Say once per process, on standard error, that kernels are being compiled."""
+    if not _told:
+        _told.append(True)
+        print(COMPILING_NOTICE, file=sys.stderr, flush=True)
 
 
 class LayoutKeyedCache(FunctionCache):
-    """numba's function cache, its index key extended by ``layout_hash()``."""
+    """numba's function cache, its index key extended by ``layout_hash()``; a miss (the
+    kernel is about to be compiled) says so once per process (``COMPILING_NOTICE``)."""
 
     def _index_key(self, sig: Any, codegen: Any) -> tuple[Any, ...]:
         return (*super()._index_key(sig, codegen), layout_hash())
+
+    def load_overload(self, sig: Any, target_context: Any) -> Any:
+        loaded = super().load_overload(sig, target_context)
+        if loaded is None:
+            _tell_compiling()
+        return loaded
 
 
 def njit(*args: Any, **options: Any) -> Any:

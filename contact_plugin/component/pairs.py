@@ -364,6 +364,8 @@ def _place_profiles(
 ) -> None:
     """Fill the profile slots of every profile pair (offsets into the extra part, userdata
     regions after the drives' torques) and check each pair's table against its geometry."""
+    if all(p.profile is None for p in pairs):
+        return  # dicone pairs only: no Hertz table in the block
     hertz_size = _hertz().size
     offset = base + hertz_size
     region = USERDATA_PER_PAIR * len(pairs) + n_drives

@@ -46,7 +46,6 @@ import math
 from enum import IntEnum
 
 import numpy as np
-from scipy.optimize import root
 
 from contact_plugin.kernel_cache import njit
 
@@ -368,6 +367,8 @@ def exact_search_ref(
         p, d_s, d_t = _wheel_point_ref(centre, rot, sg, gp, float(z[0]), float(z[1]))
         _d, n = _support_distance_ref(p, sg, gp)
         return np.array([n @ d_s, (n @ d_t) / gp[GeometryParam.R0]])
+
+    from scipy.optimize import root  # deferred: a slow import
 
     sol = root(stationarity, np.array(warm, dtype=float), method="hybr", options={"xtol": 1e-14})
     s, th = float(sol.x[0]), float(sol.x[1])

@@ -44,9 +44,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from scipy.optimize import brentq
-from scipy.special import ellipe, ellipkm1
-
 from contact_plugin.errors import ContactInputError, require_positive
 from contact_plugin.kernel_cache import njit
 
@@ -182,6 +179,8 @@ def _poly(coefs: list[float], m: float) -> float:
 
 def _elliptic(k: float) -> tuple[float, float, float, float]:
     """K(e), E(e), (K-E), (E/k^2 - K) for k = minor/major, e^2 = 1 - k^2; stable at k -> 1."""
+    from scipy.special import ellipe, ellipkm1  # deferred: slow imports
+
     p = k * k  # 1 - m
     m = 1.0 - p
     kk = float(ellipkm1(p))  # K(m) evaluated from 1 - m: accurate as m -> 1
@@ -224,6 +223,8 @@ def _solve_k(q: float) -> float:
     # The ratio increases monotonically with k; solve in log k for uniform resolution.
     def f(t: float) -> float:
         return _ratio_small_over_large(math.exp(t)) - q
+
+    from scipy.optimize import brentq  # deferred: slow import
 
     t = brentq(f, math.log(_K_MIN), 0.0, xtol=1e-15, rtol=1e-15, maxiter=200)
     return math.exp(t)

@@ -3,6 +3,7 @@ layout never runs stale machine code, and the native callback loads from the cac
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 import shutil
@@ -99,3 +100,47 @@ def test_a_changed_layout_runs_the_new_layout_without_clearing_any_cache(tmp_pat
     assert _run(package, "layout") == before
     stale = _run(package, "stock")
     assert (stale["VX"], stale["VY"]) == (before["VY"], before["VX"])
+
+
+def test_the_layout_hash_is_kept_beside_its_source_digest(tmp_path):
+    """The memo in ``__pycache__`` is read back while the sources are unchanged, and any edit
+    of a layout gives the new hash (the memo's digest no longer matches)."""
+    from contact_plugin.kernel_cache import MEMO_NAME
+
+    package = _copy(tmp_path)
+    first = layout_hash.__wrapped__(package)
+    memo = package / "__pycache__" / MEMO_NAME
+    assert memo.read_text().split()[1] == first
+    memo.write_text(memo.read_text().split()[0] + " " + "0" * 64 + "\n")
+    assert layout_hash.__wrapped__(package) == "0" * 64  # read back, not parsed again
+    exact = package / EXACT
+    exact.write_text(exact.read_text().replace(VX, "    VX = 26  #").replace(VY, "    VY = 25  #"))
+    changed = layout_hash.__wrapped__(package)
+    assert changed not in (first, "0" * 64)
+    assert changed == hashlib.sha256("\n".join(layout_items(package)).encode()).hexdigest()
+
+
+@pytest.mark.slow
+def test_a_compile_says_so_once_and_a_cache_hit_says_nothing(tmp_path):
+    """A fresh copy of the package (no cache) compiles ``creepage_kernel`` and its callees:
+    the notice is printed once on standard error; the next process loads them silently."""
+    from contact_plugin.kernel_cache import COMPILING_NOTICE
+
+    package = _copy(tmp_path)
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_CACHE")}
+    env["PYTHONPATH"] = str(package.parent)
+    runs = [
+        subprocess.run(
+            [sys.executable, "-c", SCRIPT, "layout"],
+            env=env,
+            cwd=package.parent,
+            capture_output=True,
+            text=True,
+            timeout=600,
+            check=True,
+        )  # fmt: skip
+        for _ in range(2)
+    ]
+    assert runs[0].stderr.count(COMPILING_NOTICE) == 1
+    assert COMPILING_NOTICE not in runs[1].stderr
+    assert runs[0].stdout == runs[1].stdout

@@ -54,7 +54,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import root
 
 from contact_plugin.geometry.exact import (
     N_OUT,
@@ -437,6 +436,8 @@ def profile_contacts_ref(
             p, p_u, p_t, _rho = _wheel_ref(centre, frame, sg, setup, float(x[0]), float(x[1]))
             grad = _support_ref(p, sg, setup)[1]
             return np.array([grad @ p_u, (grad @ p_t) / r0])
+
+        from scipy.optimize import root  # deferred: a slow import
 
         sol = root(stationarity, np.array([u_grid[i], th0]), method="hybr", options={"xtol": 1e-14})
         if not sol.success and float(np.max(np.abs(stationarity(sol.x)))) > 1e-12:

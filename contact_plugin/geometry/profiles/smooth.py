@@ -18,13 +18,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.interpolate import BSpline, make_lsq_spline
 
 from contact_plugin.errors import ContactInputError
 from contact_plugin.geometry.profiles.reader import ProfileData, ProfileKind
 from contact_plugin.kernel_cache import njit
+
+if TYPE_CHECKING:
+    from scipy.interpolate import BSpline
 
 DEFAULT_KNOT_SPACING = 0.5e-3  # [m]
 
@@ -44,6 +47,8 @@ class SmoothProfile:
     @property
     def spline(self) -> BSpline:
         """The scipy BSpline (the online evaluation)."""
+        from scipy.interpolate import BSpline  # deferred: a slow import
+
         n = len(self.coefficients)
         knots = self.y_min + (np.arange(n + 4) - 3.0) * self.step
         return BSpline(knots, self.coefficients, 3, extrapolate=True)
@@ -98,6 +103,8 @@ def smooth_profile(
             f"profile {profile.source}: no point between y = {(y0 + gap * h) * 1e3:.3f} mm and "
             f"{(y0 + (gap + 1) * h) * 1e3:.3f} mm; use a larger knot_spacing than {h:g} m"
         )
+    from scipy.interpolate import make_lsq_spline  # deferred: a slow import
+
     try:
         spl = make_lsq_spline(y, z, knots, k=3)
     except (ValueError, np.linalg.LinAlgError) as exc:
