@@ -116,15 +116,18 @@ _told: list[bool] = []
 
 
 def _tell_compiling() -> None:
-    """Say once per process, on standard error, that kernels are being compiled."""
+    """Say once per process, on standard error when it is a terminal (a user waiting at a
+    prompt; captured or piped output stays as it was), that kernels are being compiled."""
     if not _told:
         _told.append(True)
-        print(COMPILING_NOTICE, file=sys.stderr, flush=True)
+        if sys.stderr is not None and sys.stderr.isatty():
+            print(COMPILING_NOTICE, file=sys.stderr, flush=True)
 
 
 class LayoutKeyedCache(FunctionCache):
     """numba's function cache, its index key extended by ``layout_hash()``; a miss (the
-    kernel is about to be compiled) says so once per process (``COMPILING_NOTICE``)."""
+    kernel is about to be compiled) says so once per process at a terminal
+    (``COMPILING_NOTICE``)."""
 
     def _index_key(self, sig: Any, codegen: Any) -> tuple[Any, ...]:
         return (*super()._index_key(sig, codegen), layout_hash())

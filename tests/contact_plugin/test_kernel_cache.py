@@ -120,27 +120,54 @@ def test_the_layout_hash_is_kept_beside_its_source_digest(tmp_path):
     assert changed == hashlib.sha256("\n".join(layout_items(package)).encode()).hexdigest()
 
 
+def _run_at_a_terminal(package: Path) -> tuple[str, str]:
+    """(stdout, stderr) of SCRIPT with its standard error on a pseudo-terminal."""
+    import pty
+
+    env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_CACHE")}
+    env["PYTHONPATH"] = str(package.parent)
+    leader, follower = pty.openpty()
+    try:
+        done = subprocess.run(
+            [sys.executable, "-c", SCRIPT, "layout"], env=env, cwd=package.parent,
+            stdout=subprocess.PIPE, stderr=follower, text=True, timeout=600, check=True,
+        )  # fmt: skip
+        os.close(follower)
+        follower = -1
+        chunks = []
+        while True:
+            try:
+                chunk = os.read(leader, 4096)
+            except OSError:  # the terminal's other end is closed: all read
+                break
+            if not chunk:
+                break
+            chunks.append(chunk)
+    finally:
+        os.close(leader)
+        if follower >= 0:
+            os.close(follower)
+    return done.stdout, b"".join(chunks).decode()
+
+
 @pytest.mark.slow
-def test_a_compile_says_so_once_and_a_cache_hit_says_nothing(tmp_path):
+def test_a_compile_says_so_once_at_a_terminal_and_a_cache_hit_says_nothing(tmp_path):
     """A fresh copy of the package (no cache) compiles ``creepage_kernel`` and its callees:
-    the notice is printed once on standard error; the next process loads them silently."""
+    at a terminal the notice is printed once on standard error; the next process loads them
+    silently; with standard error captured (not a terminal) nothing is added to it."""
     from contact_plugin.kernel_cache import COMPILING_NOTICE
 
     package = _copy(tmp_path)
+    first_out, first_err = _run_at_a_terminal(package)
+    second_out, second_err = _run_at_a_terminal(package)
+    assert first_err.count(COMPILING_NOTICE) == 1
+    assert COMPILING_NOTICE not in second_err
+    assert first_out == second_out
+    captured = _copy(tmp_path / "again")
     env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_CACHE")}
-    env["PYTHONPATH"] = str(package.parent)
-    runs = [
-        subprocess.run(
-            [sys.executable, "-c", SCRIPT, "layout"],
-            env=env,
-            cwd=package.parent,
-            capture_output=True,
-            text=True,
-            timeout=600,
-            check=True,
-        )  # fmt: skip
-        for _ in range(2)
-    ]
-    assert runs[0].stderr.count(COMPILING_NOTICE) == 1
-    assert COMPILING_NOTICE not in runs[1].stderr
-    assert runs[0].stdout == runs[1].stdout
+    env["PYTHONPATH"] = str(captured.parent)
+    piped = subprocess.run(
+        [sys.executable, "-c", SCRIPT, "layout"], env=env, cwd=captured.parent,
+        capture_output=True, text=True, timeout=600, check=True,
+    )  # fmt: skip
+    assert COMPILING_NOTICE not in piped.stderr and piped.stdout == first_out
