@@ -17,6 +17,12 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--out", default="report", metavar="DIR", help="output folder (default: report)")
     p.add_argument("--no-recordings", action="store_true", help="skip the .rrd recordings")
+    p.add_argument(
+        "--recompute",
+        action="store_true",
+        help="compute every study again (default: reuse the studies kept in DIR/.studies for the "
+        "same parameters, code and data)",
+    )
     p.set_defaults(handler=run)
 
 
@@ -25,7 +31,13 @@ def run(args: argparse.Namespace) -> int:
     from wheelset_mj.output.report.report import make_report, stderr_progress
 
     params = params_from_args(args)
-    report = make_report(params, args.out, record=not args.no_recordings, progress=stderr_progress)
+    report = make_report(
+        params,
+        args.out,
+        record=not args.no_recordings,
+        progress=stderr_progress,
+        reuse=not args.recompute,
+    )
     print(f"report: {report.out_dir / 'report.md'}")
     for path in report.figures + report.recordings:
         print(f"  {path}")

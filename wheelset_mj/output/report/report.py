@@ -38,6 +38,7 @@ from wheelset_mj.output.report import (
     sections,
 )
 from wheelset_mj.output.report.record import BOGIE_LOAD
+from wheelset_mj.output.report.study_cache import StudyCache
 
 
 @dataclass(frozen=True)
@@ -129,6 +130,7 @@ class Report:
     figures: list[Path] = field(default_factory=list)
     recordings: list[Path] = field(default_factory=list)
     numbers: dict[str, Any] = field(default_factory=dict)
+    reused: list[str] = field(default_factory=list)  # studies read back (``study_cache``)
 
     def markdown(self) -> str:
         """The whole report as markdown."""
@@ -146,8 +148,13 @@ def make_report(
     out_dir: str | Path,
     record: bool = True,
     progress: Callable[[str], None] | None = None,
+    reuse: bool = True,
 ) -> Report:
     """Run every section and write ``out_dir/report.md``; returns the ``Report``.
+
+    ``reuse``: read back the studies a former run in ``out_dir`` kept for the same parameters,
+    code and data (``study_cache``; only figures and text are made again); False computes
+    every study.
 
     ``numbers``: ``creepage_factor`` {paper, exact} [-], ``critical_speeds_kmh`` {case: per
     load [km/h]}, ``hunting_indices`` {run: wheelset_mj.analysis.indices summary}.
@@ -156,36 +163,48 @@ def make_report(
     out.mkdir(parents=True, exist_ok=True)
     report = Report(out_dir=out)
     report.sections.append(sections.title(params))
+    studies = StudyCache(out, enabled=reuse)
+    report.reused = studies.hits
 
     def tables() -> None:
-        report.sections.append(sections.section_tables(rc.compute_tables(params)))
+        rec = studies.get("Tables 1-4", params, lambda: rc.compute_tables(params))
+        report.sections.append(sections.section_tables(rec))
 
     def geometry() -> None:
-        rec = rc.compute_geometry(params)
+        rec = studies.get("geometry and creepages", params, lambda: rc.compute_geometry(params))
         report.numbers["creepage_factor"] = {"paper": rec.factor_paper, "exact": rec.factor_exact}
         report.sections.append(sections.section_geometry(rec))
 
     def stability() -> None:
-        rec = rc.compute_stability(params)
+        rec = studies.get("linear stability", params, lambda: rc.compute_stability(params))
         report.numbers["critical_speeds_kmh"] = rec.table()
         figures.plot_stability(rec.plotted, report.figure("stability.png"))
         report.sections.append(sections.section_stability(rec, "stability.png"))
 
     def hunting() -> None:
         speed = rc.hunting_speed(report.numbers.get("critical_speeds_kmh", {}))
-        rec = rc.compute_hunting(params, speed, out, record, progress)
+        key = (params, speed, record)
+        rec = studies.get(
+            "hunting simulations",
+            key,
+            lambda: rc.compute_hunting(params, speed, out, record, progress),
+        )
+        if any(r.recording is not None and not r.recording.is_file() for r in rec.runs):
+            rec = rc.compute_hunting(params, speed, out, record, progress)  # recordings gone
         report.recordings.extend(r.recording for r in rec.runs if r.recording is not None)
         report.numbers["hunting_indices"] = {r.label: r.indices for r in rec.runs}
         figures.plot_hunting(rec.runs, rec.speed, report.figure("hunting.png"))
         report.sections.append(sections.section_hunting(rec, "hunting.png"))
 
     def patches() -> None:
-        rec = rc.compute_patches(params)
+        rec = studies.get("contact patches", params, lambda: rc.compute_patches(params))
         figures.plot_contact_patches(rec.cases, report.figure("contact_patches.png"))
         report.sections.append(sections.section_patches(rec, "contact_patches.png"))
 
     def bifurcation() -> None:
-        rec = rc.compute_bifurcation(params, progress)
+        rec = studies.get(
+            "nonlinear hunting", params, lambda: rc.compute_bifurcation(params, progress)
+        )
         names = {}
         for kinematics, results in rec.results.items():
             names[kinematics] = f"bifurcation_{kinematics}.png"
@@ -194,7 +213,7 @@ def make_report(
 
     def extra(number: int, section: ExtraSection) -> Callable[[], None]:
         def run() -> None:
-            rec = section.compute(params, progress)
+            rec = studies.get(section.name, params, lambda: section.compute(params, progress))
             names = {}
             if section.plot is not None:
                 section.plot(rec, report.figure(section.figure))
@@ -214,13 +233,27 @@ def make_report(
     ]
     steps += [(x.name, extra(len(steps) + i, x)) for i, x in enumerate(EXTRA_SECTIONS, 1)]
     start = time.perf_counter()
+    last = studies.timings() if reuse else {}
     for index, (name, step) in enumerate(steps, 1):
-        rc.log(f"compare: [{index}/{len(steps)}] {name}", progress)
+        rc.log(
+            f"compare: [{index}/{len(steps)}] {name}{_time_left(steps[index - 1 :], last)}",
+            progress,
+        )
         step()
     path = out / "report.md"
     path.write_text(report.markdown())
-    rc.log(f"compare: wrote {path} in {time.perf_counter() - start:.1f} s", progress)
+    reused = f", {len(studies.hits)} studies reused" if studies.hits else ""
+    rc.log(f"compare: wrote {path} in {time.perf_counter() - start:.1f} s{reused}", progress)
     return report
+
+
+def _time_left(remaining: list[tuple[str, Callable[[], None]]], last: dict[str, float]) -> str:
+    """ ", about N s left" from the former run's timings of the remaining studies (the upper
+    estimate: a study kept for reuse takes no time), or "" when there is no former run."""
+    known = [last[name] for name, _ in remaining if name in last]
+    if not known:
+        return ""
+    return f" (at most about {sum(known):.0f} s left, from the last run)"
 
 
 def stderr_progress(message: str) -> None:
