@@ -20,7 +20,7 @@ import mujoco
 from wheelset_mj.config.params import reference_params
 from wheelset_mj.sim.simulation import Simulation
 
-LAWS = ("linear", "polach", "fastsim", "fastrip")
+LAWS = ("linear", "polach", "table", "fastsim", "fastrip")
 
 
 def main() -> None:
