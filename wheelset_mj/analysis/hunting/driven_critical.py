@@ -19,13 +19,16 @@ Time step. The simulation integrates with MuJoCo's ``implicitfast`` (semi-implic
 the explicit contact forces), whose error in sigma is first order in the time step h: on the
 ideal rig at 76.3 m/s, sigma = -0.0523, -0.0271, -0.0145 1/s at h = 5e-4, 2.5e-4, 1.25e-4 s
 (halving h halves the error; amplitude 0.5 mm and 0.05 mm agree to 1e-6 1/s). With
-dsigma/dV = 0.151 1/s per m/s that is +0.33 m/s on V_c at the default h. So the bracket is
-taken by default on the Richardson extrapolation of the first-order error,
+dsigma/dV = 0.151 1/s per m/s that is +0.33 m/s on V_c at the default h. Two runs remove it:
+the Richardson extrapolation of the first-order error,
 
     sigma_0(V) = 2 sigma(V, h / 2) - sigma(V, h)            (error O(h^2)),               (2)
 
-(``extrapolated_growth_rate``: -0.0019 and -0.0020 1/s at 76.3 m/s from the two pairs above),
-and ``run_at=growth_rate`` gives the bracket of the simulation as it runs at its default h.
+(``extrapolated_growth_rate``: -0.0019 and -0.0020 1/s at 76.3 m/s from the two pairs above;
+three times one run's cost), or one run with MuJoCo's RK4 at the same h (``rk4_growth_rate``,
+whose error is of fourth order; about 1.6 times one implicitfast run), the brackets' default.
+``run_at=growth_rate`` gives the bracket of the simulation as implicitfast runs it at its
+default h. ``bracket_on`` brackets on the track or on the set's own rig.
 
 Bracketing (``bracket_critical``): start from a speed bracket [lo, hi] with sigma(lo) < 0 <
 sigma(hi) (expanded outward by ``EXPAND`` m/s steps if needed), then repeatedly estimate the
@@ -68,11 +71,13 @@ __all__ = [
     "NonlinearRow",
     "NonlinearTable",
     "bracket_critical",
+    "bracket_on",
     "brackets",
     "extrapolated_growth_rate",
     "growth_rate",
     "growth_rate_of",
     "nonlinear_table",
+    "rk4_growth_rate",
 ]
 
 DISTURBANCE = 5.0e-4  # v0 [m]: small against the flange clearance, large against round-off
@@ -144,15 +149,35 @@ def growth_rate(
     creep_model: str = "linear",
     kinematics: str = "exact",
     dt: float | None = None,
+    integrator: str = "implicitfast",
 ) -> GrowthRun:
     """One run of ``params`` (its support and rig as given) at ``speed`` [m/s] with time step
-    ``dt`` [s] (None: the simulation's default) and its sigma (1)."""
+    ``dt`` [s] (None: the simulation's default) and MuJoCo's ``integrator``, and its sigma (1)."""
     from wheelset_mj.sim.simulation import Simulation
 
-    sim = Simulation(params, speed, creep_model=creep_model, kinematics=kinematics, dt=dt)
+    sim = Simulation(
+        params, speed, creep_model=creep_model, kinematics=kinematics, dt=dt, integrator=integrator
+    )
     result = sim.run(duration, initial_lateral=initial_lateral, sample_rate=SAMPLE_RATE)
     sigma, peaks = growth_rate_of(result.time, result.lateral)
     return GrowthRun(float(speed), sigma, peaks, result.status.value, result.wall_time)
+
+
+def rk4_growth_rate(
+    params: Params,
+    speed: float,
+    duration: float = DURATION,
+    initial_lateral: float = DISTURBANCE,
+    creep_model: str = "linear",
+    kinematics: str = "exact",
+) -> GrowthRun:
+    """sigma (1) of one run with MuJoCo's RK4 at the default time step: no O(h) bias (module
+    docstring, "Time step"), at about 1.6 x the cost of one implicitfast run per simulated
+    second against 3 x for the extrapolation (2). The default of ``bracket_critical`` and
+    ``bracket_on``."""
+    return growth_rate(
+        params, speed, duration, initial_lateral, creep_model, kinematics, integrator="rk4"
+    )
 
 
 def extrapolated_growth_rate(
@@ -201,16 +226,57 @@ def bracket_critical(
     """The bracket [low, high] of the nonlinear critical speed of ``params``' wheelset on the
     rig with ``drive`` at ``inertia_factor`` x the roller inertia (``driven.rig_params``), from
     the speed bracket ``start`` = (lo, hi) [m/s] to ``tolerance`` [m/s] (module docstring).
-    ``run_at(params, V)``: the run (default ``extrapolated_growth_rate``, eq 2; pass
-    ``growth_rate`` for the simulation's own time step, eq 1 as simulated)."""
+    ``run_at(params, V)``: the run (default ``rk4_growth_rate``; ``extrapolated_growth_rate``
+    for eq (2), ``growth_rate`` for implicitfast at its own time step, eq (1) as simulated)."""
     kind = parse_drive_kind(drive, "drive")
+    _check_start(start, tolerance)
+    p = rig_params(params, kind, inertia_factor)
+    low, high, estimate, runs = _bracket(
+        p, start, tolerance, max_rounds, run_at, f"{kind.value} x{inertia_factor:g}", progress
+    )
+    return DrivenBracket(kind, float(inertia_factor), low, high, estimate, runs)
+
+
+def bracket_on(
+    params: Params,
+    start: tuple[float, float],
+    tolerance: float = 0.05,
+    max_rounds: int = 6,
+    run_at: Callable[[Params, float], GrowthRun] | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> DrivenBracket:
+    """``bracket_critical`` on ``params``' own support as given: the track, or its rollers with
+    its rig (the ideal rig when it has none); the bracket's ``drive`` is the rig's drive on
+    rollers and IDEAL on track (where it means nothing)."""
+    _check_start(start, tolerance)
+    label = params.support.kind.value
+    low, high, estimate, runs = _bracket(
+        params, start, tolerance, max_rounds, run_at, label, progress
+    )
+    on_rollers = params.support.kind.value == "rollers"
+    kind = params.rig_or_ideal.drive if on_rollers else DriveKind.IDEAL
+    return DrivenBracket(kind, 1.0, low, high, estimate, runs)
+
+
+def _check_start(start: tuple[float, float], tolerance: float) -> None:
     lo_v, hi_v = (float(v) for v in start)
     if not (math.isfinite(lo_v) and math.isfinite(hi_v) and 0.0 < lo_v < hi_v):
         raise ParameterError(f"start bracket must be 0 < lo < hi [m/s], got {start!r}")
     if not (math.isfinite(tolerance) and tolerance > 0.0):
         raise ParameterError(f"tolerance must be > 0 [m/s], got {tolerance!r} (e.g. 0.05)")
-    p = rig_params(params, kind, inertia_factor)
-    runner = run_at if run_at is not None else extrapolated_growth_rate
+
+
+def _bracket(
+    p: Params,
+    start: tuple[float, float],
+    tolerance: float,
+    max_rounds: int,
+    run_at: Callable[[Params, float], GrowthRun] | None,
+    label: str,
+    progress: Callable[[str], None] | None,
+) -> tuple[float, float, float, tuple[GrowthRun, ...]]:
+    """(low, high, estimate, runs) of the bracketing of the module docstring on ``p``."""
+    runner = run_at if run_at is not None else rk4_growth_rate
     runs: list[GrowthRun] = []
 
     def at(speed: float) -> GrowthRun:
@@ -218,12 +284,11 @@ def bracket_critical(
         runs.append(run)
         if progress is not None:
             progress(
-                f"{kind.value} x{inertia_factor:g}: V = {speed:.4f} m/s, "
-                f"sigma = {run.growth_rate:+.5f} 1/s ({run.status})"
+                f"{label}: V = {speed:.4f} m/s, sigma = {run.growth_rate:+.5f} 1/s ({run.status})"
             )
         return run
 
-    lo, hi = at(lo_v), at(hi_v)
+    lo, hi = at(float(start[0])), at(float(start[1]))
     for _ in range(8):  # expand until the ends bracket the sign change
         if lo.grows:
             hi, lo = lo, at(lo.speed - EXPAND)
@@ -233,7 +298,7 @@ def bracket_critical(
             break
     if lo.grows or not hi.grows:
         raise ParameterError(
-            f"{kind.value}: no sign change of the growth rate between {lo.speed:g} and "
+            f"{label}: no sign change of the growth rate between {lo.speed:g} and "
             f"{hi.speed:g} m/s; give another start bracket"
         )
     for _ in range(max_rounds):
@@ -250,9 +315,7 @@ def bracket_critical(
                 hi = run
             else:
                 lo = run
-    return DrivenBracket(
-        kind, float(inertia_factor), lo.speed, hi.speed, _interpolate(lo, hi), tuple(runs)
-    )
+    return lo.speed, hi.speed, _interpolate(lo, hi), tuple(runs)
 
 
 def brackets(
@@ -330,7 +393,13 @@ def nonlinear_table(
                 "start from; check the set's rig"
             )
         zero = bracket_critical(
-            params, kind, factor, (v_lin - 0.3, v_lin + 0.3), tolerance, progress=progress
+            params,
+            kind,
+            factor,
+            (v_lin - 0.3, v_lin + 0.3),
+            tolerance,
+            run_at=extrapolated_growth_rate,
+            progress=progress,
         )
         as_run = bracket_critical(
             params,

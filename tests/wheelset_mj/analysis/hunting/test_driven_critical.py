@@ -120,3 +120,22 @@ def test_section_shows_the_library_table(
         assert f"{r.linear:.3f}" in text
     held = sum(1 for r in table.rows if r.extrapolated.contains(r.linear))
     assert f"{held} of {len(table.rows)} brackets hold the linear V_c" in text
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("support", ["track", "rollers"])
+def test_simulated_critical_speed_with_the_defaults_is_the_linear_one(support: str) -> None:
+    """The bracket of the simulated growth rate with its defaults (RK4 at the default time
+    step, linear law, exact kinematics, 0.5 mm) on the track and on the ideal rollers: its
+    estimate within 0.1 % of the full-order linear critical speed of the same MuJoCo model
+    (``any_model``, exact kinematics), the bracket no wider than 0.05 m/s."""
+    from wheelset_mj.analysis.hunting.driven_critical import bracket_on
+    from wheelset_mj.analysis.stability.any_model import critical_speed, wheelset_factory
+
+    params = load_params(None).with_support(support)
+    crit = critical_speed(wheelset_factory(params, "exact"), np.arange(60.0, 100.1, 10.0))
+    assert crit.speed is not None, crit.reason
+    b = bracket_on(params, (crit.speed - 0.3, crit.speed + 0.3), 0.05)
+    assert b.width <= 0.05 + 1e-12
+    assert b.estimate == pytest.approx(crit.speed, rel=1e-3)
+    assert b.contains(crit.speed, margin=0.1e-2 * crit.speed)
