@@ -118,25 +118,56 @@ def load_creep_table(path: Path | str) -> CreepTable:
 
 
 @njit(cache=True)
-def _stencil(nodes: np.ndarray, v: float, w: np.ndarray) -> int:
-    """First index of the (up to) 4 nodes around v and their Lagrange weights in w[:k];
-    -1 if v is outside [nodes[0], nodes[-1]]."""
+def _direct_weight(nodes: np.ndarray, n: int, a: int, v: float) -> float:
+    """Lagrange weight of node a among the first n nodes at v (0 for a >= n)."""
+    if a >= n:
+        return 0.0
+    wa = 1.0
+    for b in range(n):
+        if b != a:
+            wa *= (v - nodes[b]) / (nodes[a] - nodes[b])
+    return wa
+
+
+@njit(cache=True, inline="always")
+def _stencil(nodes: np.ndarray, v: float) -> tuple[int, int, float, float, float, float]:
+    """(start, k, w0, w1, w2, w3): the first index of the k = min(4, n) nodes around v and their
+    Lagrange weights (zero past k); start = -1 if v is outside [nodes[0], nodes[-1]].
+
+    For four nodes x_j the weights are w_j = prod_{m != j} (v - x_m) / D_j with
+    D_j = prod_{m != j} (x_j - x_m); the four 1 / D_j come from one division,
+    1 / D_j = (prod_{m != j} D_m) / (D_0 D_1 D_2 D_3), which is what makes the lookup cheap
+    (divisions were a third of its time). No allocation: the weights are returned."""
     n = nodes.shape[0]
     if not (nodes[0] <= v <= nodes[n - 1]):
-        return -1
-    k = min(4, n)
+        return -1, 0, 0.0, 0.0, 0.0, 0.0
     i = int(np.searchsorted(nodes, v)) - 1  # nodes[i] <= v < nodes[i + 1] (roughly)
-    start = min(max(i - 1, 0), n - k)
-    for a in range(k):
-        wa = 1.0
-        xa = nodes[start + a]
-        for b in range(k):
-            if b != a:
-                wa *= (v - nodes[start + b]) / (xa - nodes[start + b])
-        w[a] = wa
-    for a in range(k, 4):
-        w[a] = 0.0
-    return start
+    if n < 4:  # an axis of one to three nodes: the direct products
+        return (
+            0,
+            n,
+            _direct_weight(nodes, n, 0, v),
+            _direct_weight(nodes, n, 1, v),
+            _direct_weight(nodes, n, 2, v),
+            0.0,
+        )
+    start = min(max(i - 1, 0), n - 4)
+    x0, x1, x2, x3 = nodes[start], nodes[start + 1], nodes[start + 2], nodes[start + 3]
+    d0, d1, d2, d3 = v - x0, v - x1, v - x2, v - x3
+    e0 = (x0 - x1) * (x0 - x2) * (x0 - x3)
+    e1 = (x1 - x0) * (x1 - x2) * (x1 - x3)
+    e2 = (x2 - x0) * (x2 - x1) * (x2 - x3)
+    e3 = (x3 - x0) * (x3 - x1) * (x3 - x2)
+    e01, e23 = e0 * e1, e2 * e3
+    r = 1.0 / (e01 * e23)
+    return (
+        start,
+        4,
+        d1 * d2 * d3 * (e1 * e23 * r),
+        d0 * d2 * d3 * (e0 * e23 * r),
+        d0 * d1 * d3 * (e01 * e3 * r),
+        d0 * d1 * d2 * (e01 * e2 * r),
+    )
 
 
 @njit(cache=True)
@@ -153,27 +184,23 @@ def table_forces_nb(
 ) -> tuple[float, float, float, float, bool]:
     """Normalised (Tx/(mu N), Ty/(mu N), Mz/(mu N c), adhesion fraction, inside) by local
     cubic interpolation with the symmetries of the module docstring; inside = False (and
-    zeros) off the table."""
+    zeros) off the table. Allocation-free."""
     s_all = 1.0
     if phi < 0.0:
         xi, eta, phi, s_all = -xi, -eta, -phi, -1.0
     s_x = 1.0
     if xi < 0.0:
         xi, s_x = -xi, -1.0
-    w0 = np.empty(4)
-    w1 = np.empty(4)
-    w2 = np.empty(4)
-    w3 = np.empty(4)
-    i0 = _stencil(ab_nodes, a_over_b, w0)
-    i1 = _stencil(xi_nodes, xi, w1)
-    i2 = _stencil(eta_nodes, eta, w2)
-    i3 = _stencil(phi_nodes, phi, w3)
+    i0, k0, a0, a1, a2, a3 = _stencil(ab_nodes, a_over_b)
+    i1, k1, b0, b1, b2, b3 = _stencil(xi_nodes, xi)
+    i2, k2, c0, c1, c2, c3 = _stencil(eta_nodes, eta)
+    i3, k3, d0, d1, d2, d3 = _stencil(phi_nodes, phi)
     if i0 < 0 or i1 < 0 or i2 < 0 or i3 < 0:
         return 0.0, 0.0, 0.0, 0.0, False
-    k0 = min(4, ab_nodes.shape[0])
-    k1 = min(4, xi_nodes.shape[0])
-    k2 = min(4, eta_nodes.shape[0])
-    k3 = min(4, phi_nodes.shape[0])
+    w0 = (a0, a1, a2, a3)
+    w1 = (b0, b1, b2, b3)
+    w2 = (c0, c1, c2, c3)
+    w3 = (d0, d1, d2, d3)
     out0 = 0.0
     out1 = 0.0
     out2 = 0.0

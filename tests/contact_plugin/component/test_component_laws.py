@@ -368,8 +368,8 @@ print(json.dumps(out))
 def test_native_kernel_allocates_nothing_per_step_and_loads_from_the_cache():
     """NRT allocation count over 50 steps (NUMBA_NRT_STATS=1), in a fresh process that loads
     the kernels from numba's cache (the table law's data is model data, not a frozen global).
-    The table law's interpolation (mechanics.table_law.table_forces_nb) still allocates its
-    four weight arrays per call: 2 wheels x 50 steps x 4."""
+    Every law allocates nothing, the table law's interpolation included (its weights are
+    returned as numbers, not arrays)."""
     env = dict(os.environ, NUMBA_NRT_STATS="1")
     results = []
     for _ in range(2):  # the first may compile and write the cache, the second must load it
@@ -377,8 +377,7 @@ def test_native_kernel_allocates_nothing_per_step_and_loads_from_the_cache():
                              text=True, env=env, check=True)  # fmt: skip
         results.append(json.loads(out.stdout.strip().splitlines()[-1]))
     got = results[-1]
-    assert got["linear"] == got["fastsim"] == got["polach"] == 0
-    assert got["table"] == 2 * 50 * 4
+    assert got["linear"] == got["fastsim"] == got["polach"] == got["table"] == 0
     assert got["hits"] >= 1
 
 
