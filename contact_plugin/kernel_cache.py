@@ -1,23 +1,25 @@
-"""numba's on-disk cache keyed by the package's layouts, so a changed layout never runs stale code.
+"""numba's on-disk cache keyed by the package's code, so changed code never runs stale.
 
 numba compiles a kernel's globals as constants: every ``IntEnum`` slot (``GeometryOut``,
 ``WheelOut``, ``PairSlot``, ``ContactParam``, ...) and every module-level constant
-(``PAIR_STRIDE``, ``N_CONTACT``, ...) is frozen into the machine code. Its cache (``cache=True``)
-is invalidated only when the kernel's OWN source file changes, so a layout changed in another
-module (``pairs.PairSlot`` read by ``native.pairs_passive_nb``) would load the old machine code
-and read the wrong slots, silently. Here the cache index key of every cached kernel of
-``contact_plugin`` also holds ``layout_hash()``: a digest of the source text of every ``IntEnum``
-class and every module-level UPPER_CASE assignment in the package (read with ``ast``, without
-importing anything; docstrings and comments are not part of it). A change to any of them gives
-new keys, so every kernel compiles again once; going back to a former layout finds its entries.
+(``PAIR_STRIDE``, ``N_CONTACT``, ...) is frozen into the machine code, and so is every callee
+(numba inlines or links the callees' code into the caller). Its cache (``cache=True``) is
+invalidated only when the kernel's OWN source file changes, so a layout or a callee changed in
+another module (``pairs.PairSlot`` read by ``native.pairs_passive_nb``, a creep law called by
+it) would load the old machine code, silently; after an upgrade in place the old cache files
+stay beside the new sources. Here the cache index key of every cached kernel of
+``contact_plugin`` also holds ``code_hash()``: a digest of ``code_items()``, the source text of
+every ``IntEnum`` class and module-level UPPER_CASE assignment, and a digest of each module's
+syntax tree without its docstrings (read with ``ast``, without importing anything; comments and
+docstrings are not part of it). A change of code gives new keys, so every kernel compiles again
+once; going back to former code finds its entries.
+
+Parsing every module takes a moment, so the hash is kept in ``__pycache__`` beside the digest
+of the raw sources it was computed from (``MEMO_NAME``), and read back while they are unchanged.
 
 ``njit(...)`` is numba's, with ``cache=True`` meaning this cache. ``cached_cfunc(signature)``
 compiles a ``cfunc`` through the same cache (numba's own ``cfunc(cache=True)`` keyed the same
 way); a closure's captured values are part of numba's key already.
-
-The hash covers the package's layouts, not the code of a kernel's callees in other files (a
-limit numba has for every cached kernel that calls another: clear ``__pycache__`` after
-editing a callee's code).
 """
 
 from __future__ import annotations
@@ -53,18 +55,37 @@ def _constant_names(node: ast.stmt) -> list[str]:
     return [t.id for t in targets if isinstance(t, ast.Name) and t.id.lstrip("_").isupper()]
 
 
-def layout_items(root: Path = PACKAGE) -> list[str]:
+def _without_docstrings(tree: ast.AST) -> ast.AST:
+    """``tree`` with the docstring of the module and of every class and function removed."""
+    scopes = (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)
+    for node in ast.walk(tree):
+        if isinstance(node, scopes) and node.body:
+            first = node.body[0]
+            if (
+                isinstance(first, ast.Expr)
+                and isinstance(first.value, ast.Constant)
+                and isinstance(first.value.value, str)
+            ):
+                node.body = node.body[1:] or [ast.Pass()]
+    return tree
+
+
+def code_items(root: Path = PACKAGE) -> list[str]:
     """Every ``IntEnum`` class and module-level UPPER_CASE assignment under ``root``, as
-    ``"module: source"`` lines (``ast.unparse``: no comments, no docstrings)."""
+    ``"module: source"`` lines (``ast.unparse``: no comments, no docstrings), and per module
+    ``"module: code <digest>"``, the SHA-256 of its syntax tree without docstrings."""
     items = []
     for path in sorted(root.rglob("*.py")):
         module = path.relative_to(root).with_suffix("").as_posix()
-        for node in ast.parse(path.read_text(encoding="utf-8")).body:
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in tree.body:
             if isinstance(node, ast.ClassDef) and _is_int_enum(node):
                 body = [s for s in node.body if not isinstance(s, ast.Expr)]
                 items.append(f"{module}: class {node.name}: " + "; ".join(map(ast.unparse, body)))
             elif _constant_names(node):
                 items.append(f"{module}: {ast.unparse(node)}")
+        code = ast.dump(_without_docstrings(tree))
+        items.append(f"{module}: code {hashlib.sha256(code.encode()).hexdigest()}")
     return items
 
 
@@ -77,17 +98,17 @@ def _source_digest(root: Path) -> str:
     return digest.hexdigest()
 
 
-MEMO_NAME = "layout_hash.txt"  # in the package's __pycache__: "<source digest> <layout hash>"
+MEMO_NAME = "code_hash.txt"  # in the package's __pycache__: "<source digest> <code hash>"
 
 
 @cache
-def layout_hash(root: Path = PACKAGE) -> str:
-    """The digest of ``layout_items(root)`` (computed once per process).
+def code_hash(root: Path = PACKAGE) -> str:
+    """The digest of ``code_items(root)`` (computed once per process).
 
     Parsing every module is the slow part, so the result is kept in ``__pycache__/MEMO_NAME``
     beside the source digest it was computed from; a process whose sources have the same
-    digest reads it back (any edit, even a comment, computes it again). An unwritable folder
-    only costs the parse.
+    digest reads it back (any edit, even of a comment, parses again, and a comment gives the
+    same hash). An unwritable folder only costs the parse.
     """
     source = _source_digest(root)
     memo = root / "__pycache__" / MEMO_NAME
@@ -97,7 +118,7 @@ def layout_hash(root: Path = PACKAGE) -> str:
             return saved_hash
     except (OSError, ValueError):
         pass
-    value = hashlib.sha256("\n".join(layout_items(root)).encode()).hexdigest()
+    value = hashlib.sha256("\n".join(code_items(root)).encode()).hexdigest()
     try:
         memo.parent.mkdir(exist_ok=True)
         scratch = memo.with_suffix(f".{os.getpid()}.tmp")
@@ -124,13 +145,13 @@ def _tell_compiling() -> None:
             print(COMPILING_NOTICE, file=sys.stderr, flush=True)
 
 
-class LayoutKeyedCache(FunctionCache):
-    """numba's function cache, its index key extended by ``layout_hash()``; a miss (the
+class CodeKeyedCache(FunctionCache):
+    """numba's function cache, its index key extended by ``code_hash()``; a miss (the
     kernel is about to be compiled) says so once per process at a terminal
     (``COMPILING_NOTICE``)."""
 
     def _index_key(self, sig: Any, codegen: Any) -> tuple[Any, ...]:
-        return (*super()._index_key(sig, codegen), layout_hash())
+        return (*super()._index_key(sig, codegen), code_hash())
 
     def load_overload(self, sig: Any, target_context: Any) -> Any:
         loaded = super().load_overload(sig, target_context)
@@ -140,13 +161,13 @@ class LayoutKeyedCache(FunctionCache):
 
 
 def njit(*args: Any, **options: Any) -> Any:
-    """``numba.njit``; with ``cache=True``, cached under ``layout_hash()`` (module docstring)."""
+    """``numba.njit``; with ``cache=True``, cached under ``code_hash()`` (module docstring)."""
     cached = bool(options.pop("cache", False))
 
     def decorate(function: Callable[..., Any]) -> Any:
         dispatcher = numba.njit(**options)(function)
         if cached:
-            dispatcher._cache = LayoutKeyedCache(dispatcher.py_func)
+            dispatcher._cache = CodeKeyedCache(dispatcher.py_func)
         return dispatcher
 
     if args and callable(args[0]) and len(args) == 1:
@@ -157,17 +178,17 @@ def njit(*args: Any, **options: Any) -> Any:
 
 
 def cached_cfunc(signature: Any, **options: Any) -> Callable[[Callable[..., Any]], Any]:
-    """``numba.cfunc(signature)`` compiled through ``LayoutKeyedCache`` (loaded from disk when
-    a former process compiled the same function, captured values and layouts)."""
+    """``numba.cfunc(signature)`` compiled through ``CodeKeyedCache`` (loaded from disk when
+    a former process compiled the same function, captured values and code)."""
 
     def decorate(function: Callable[..., Any]) -> Any:
         sig = sigutils.normalize_signature(signature)
         compiled = CFunc(function, sig, locals={}, options=options)
-        compiled._cache = LayoutKeyedCache(function)  # type: ignore[attr-defined]
+        compiled._cache = CodeKeyedCache(function)  # type: ignore[attr-defined]
         compiled.compile()
         return compiled
 
     return decorate
 
 
-__all__ = ["LayoutKeyedCache", "cached_cfunc", "layout_hash", "layout_items", "njit"]
+__all__ = ["CodeKeyedCache", "cached_cfunc", "code_hash", "code_items", "njit"]

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from contact_plugin.kernel_cache import layout_hash, layout_items
+from contact_plugin.kernel_cache import code_hash, code_items
 
 ROOT = Path(__file__).resolve().parents[2]
 EXACT = "geometry/exact.py"
@@ -27,7 +27,7 @@ import numpy as np
 import contact_plugin.kernel_cache as kc
 from numba.core.caching import FunctionCache
 if sys.argv[1] == "stock":  # numba's own key, without the layout hash
-    kc.LayoutKeyedCache._index_key = FunctionCache._index_key
+    kc.CodeKeyedCache._index_key = FunctionCache._index_key
 from contact_plugin.geometry.creepage import creepage_kernel
 from contact_plugin.geometry.exact import N_GEOM, N_OUT, GeometryOut, GeometryParam
 out = np.zeros(N_OUT)
@@ -52,26 +52,26 @@ def _copy(tmp_path: Path) -> Path:
 
 def test_the_hash_follows_layouts_and_not_docstrings_or_comments(tmp_path):
     package = _copy(tmp_path)
-    base = layout_items(package)
+    base = code_items(package)
     assert any("class GeometryOut" in item and "VX = 25" in item for item in base)
     assert any("PAIR_STRIDE = " in item for item in base)
     exact = package / EXACT
     text = exact.read_text()
     exact.write_text(text.replace("# longitudinal creepage [-]", "# another comment"))
-    assert layout_items(package) == base
+    assert code_items(package) == base
     exact.write_text(text.replace(VX, "    VX = 26  #").replace(VY, "    VY = 25  #"))
-    assert layout_items(package) != base
+    assert code_items(package) != base
 
 
-def test_every_cached_kernel_keys_on_the_layout_hash():
+def test_every_cached_kernel_keys_on_the_code_hash():
     from numba.core.registry import cpu_target
 
     from contact_plugin.component.native import pairs_passive_nb
-    from contact_plugin.kernel_cache import LayoutKeyedCache
+    from contact_plugin.kernel_cache import CodeKeyedCache
 
-    assert isinstance(pairs_passive_nb._cache, LayoutKeyedCache)
+    assert isinstance(pairs_passive_nb._cache, CodeKeyedCache)
     key = pairs_passive_nb._cache._index_key((), cpu_target.target_context.codegen())
-    assert key[-1] == layout_hash() and len(layout_hash()) == 64
+    assert key[-1] == code_hash() and len(code_hash()) == 64
 
 
 def _run(package: Path, mode: str) -> dict[str, float]:
@@ -102,22 +102,22 @@ def test_a_changed_layout_runs_the_new_layout_without_clearing_any_cache(tmp_pat
     assert (stale["VX"], stale["VY"]) == (before["VY"], before["VX"])
 
 
-def test_the_layout_hash_is_kept_beside_its_source_digest(tmp_path):
+def test_the_code_hash_is_kept_beside_its_source_digest(tmp_path):
     """The memo in ``__pycache__`` is read back while the sources are unchanged, and any edit
     of a layout gives the new hash (the memo's digest no longer matches)."""
     from contact_plugin.kernel_cache import MEMO_NAME
 
     package = _copy(tmp_path)
-    first = layout_hash.__wrapped__(package)
+    first = code_hash.__wrapped__(package)
     memo = package / "__pycache__" / MEMO_NAME
     assert memo.read_text().split()[1] == first
     memo.write_text(memo.read_text().split()[0] + " " + "0" * 64 + "\n")
-    assert layout_hash.__wrapped__(package) == "0" * 64  # read back, not parsed again
+    assert code_hash.__wrapped__(package) == "0" * 64  # read back, not parsed again
     exact = package / EXACT
     exact.write_text(exact.read_text().replace(VX, "    VX = 26  #").replace(VY, "    VY = 25  #"))
-    changed = layout_hash.__wrapped__(package)
+    changed = code_hash.__wrapped__(package)
     assert changed not in (first, "0" * 64)
-    assert changed == hashlib.sha256("\n".join(layout_items(package)).encode()).hexdigest()
+    assert changed == hashlib.sha256("\n".join(code_items(package)).encode()).hexdigest()
 
 
 def _run_at_a_terminal(package: Path) -> tuple[str, str]:
@@ -171,3 +171,26 @@ def test_a_compile_says_so_once_at_a_terminal_and_a_cache_hit_says_nothing(tmp_p
         capture_output=True, text=True, timeout=600, check=True,
     )  # fmt: skip
     assert COMPILING_NOTICE not in piped.stderr and piped.stdout == first_out
+
+
+def test_the_hash_follows_code_and_not_docstrings(tmp_path):
+    """A docstring edit keeps the items; a changed statement in a function (a callee's code,
+    no layout touched) changes them."""
+    package = _copy(tmp_path)
+    base = code_items(package)
+    hertz = package / "mechanics" / "hertz.py"
+    text = hertz.read_text()
+    marker = '"""Numba twin of ``hertz_normal_force``'
+    assert marker in text
+    hertz.write_text(
+        text.replace(marker, '"""Numba twin (edited docstring) of ``hertz_normal_force``')
+    )
+    assert code_items(package) == base
+    body = "    return hertz_constant * approach * root, 1.5 * hertz_constant * root"
+    assert body in text
+    hertz.write_text(text.replace(body, body.replace("1.5 *", "1.25 *")))
+    changed = code_items(package)
+    assert changed != base
+    assert [i for i in changed if i not in base] == [
+        i for i in changed if i.startswith("mechanics/hertz: code ")
+    ]
