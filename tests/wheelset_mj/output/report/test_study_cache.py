@@ -81,11 +81,11 @@ def test_the_code_digest_covers_code_and_data(tmp_path: Path, monkeypatch):
 
 @pytest.mark.slow
 def test_a_rerun_with_nothing_changed_reuses_every_study(compare_run, study_params):
-    """The session's report folder made again: every study read back, the same report."""
+    """The session's report folder made again: every study read back, the same sections."""
     from wheelset_mj.output.report.report import make_report
 
     first = compare_run.report
     again = make_report(study_params, compare_run.out_dir, record=False)
-    assert again.markdown() == first.markdown()
+    assert again.sections[1:] == first.sections[1:]  # the title holds the time of writing
     assert len(again.reused) == len(again.sections) - 1  # every study; the title is not one
     assert first.reused == []
