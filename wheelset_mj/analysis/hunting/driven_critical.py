@@ -53,6 +53,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -163,21 +164,12 @@ def growth_rate(
     return GrowthRun(float(speed), sigma, peaks, result.status.value, result.wall_time)
 
 
-def rk4_growth_rate(
-    params: Params,
-    speed: float,
-    duration: float = DURATION,
-    initial_lateral: float = DISTURBANCE,
-    creep_model: str = "linear",
-    kinematics: str = "exact",
-) -> GrowthRun:
+def rk4_growth_rate(params: Params, speed: float, **options: Any) -> GrowthRun:
     """sigma (1) of one run with MuJoCo's RK4 at the default time step: no O(h) bias (module
     docstring, "Time step"), at about 1.6 x the cost of one implicitfast run per simulated
     second against 3 x for the extrapolation (2). The default of ``bracket_critical`` and
-    ``bracket_on``."""
-    return growth_rate(
-        params, speed, duration, initial_lateral, creep_model, kinematics, integrator="rk4"
-    )
+    ``bracket_on``; ``options`` are ``growth_rate``'s (duration, initial_lateral, ...)."""
+    return growth_rate(params, speed, integrator="rk4", **options)
 
 
 def extrapolated_growth_rate(
