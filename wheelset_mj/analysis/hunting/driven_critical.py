@@ -50,6 +50,7 @@ SI units: speeds V [m/s], v lateral (y left) [m], sigma [1/s].
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -211,22 +212,18 @@ def bracket_critical(
     inertia_factor: float,
     start: tuple[float, float],
     tolerance: float = 0.05,
-    max_rounds: int = 6,
-    run_at: Callable[[Params, float], GrowthRun] | None = None,
-    progress: Callable[[str], None] | None = None,
+    **options: Any,
 ) -> DrivenBracket:
     """The bracket [low, high] of the nonlinear critical speed of ``params``' wheelset on the
     rig with ``drive`` at ``inertia_factor`` x the roller inertia (``driven.rig_params``), from
-    the speed bracket ``start`` = (lo, hi) [m/s] to ``tolerance`` [m/s] (module docstring).
-    ``run_at(params, V)``: the run (default ``rk4_growth_rate``; ``extrapolated_growth_rate``
-    for eq (2), ``growth_rate`` for implicitfast at its own time step, eq (1) as simulated)."""
+    the speed bracket ``start`` = (lo, hi) [m/s] to ``tolerance`` [m/s] (module docstring);
+    ``options`` are ``bracket_on``'s (``max_rounds``, ``run_at``, ``progress``)."""
     kind = parse_drive_kind(drive, "drive")
     _check_start(start, tolerance)
     p = rig_params(params, kind, inertia_factor)
-    low, high, estimate, runs = _bracket(
-        p, start, tolerance, max_rounds, run_at, f"{kind.value} x{inertia_factor:g}", progress
-    )
-    return DrivenBracket(kind, float(inertia_factor), low, high, estimate, runs)
+    label = f"{kind.value} x{inertia_factor:g}"
+    found = bracket_on(p, start, tolerance, label=label, **options)
+    return dataclasses.replace(found, drive=kind, inertia_factor=float(inertia_factor))
 
 
 def bracket_on(
@@ -236,14 +233,17 @@ def bracket_on(
     max_rounds: int = 6,
     run_at: Callable[[Params, float], GrowthRun] | None = None,
     progress: Callable[[str], None] | None = None,
+    label: str | None = None,
 ) -> DrivenBracket:
-    """``bracket_critical`` on ``params``' own support as given: the track, or its rollers with
-    its rig (the ideal rig when it has none); the bracket's ``drive`` is the rig's drive on
-    rollers and IDEAL on track (where it means nothing)."""
+    """The bracket of the module docstring on ``params``' own support as given: the track, or
+    its rollers with its rig (the ideal rig when it has none); the bracket's ``drive`` is the
+    rig's drive on rollers and IDEAL on track (where it means nothing). ``run_at(params, V)``:
+    the run (default ``rk4_growth_rate``; ``extrapolated_growth_rate`` for eq (2),
+    ``growth_rate`` for implicitfast at its own time step, eq (1) as simulated); ``label``
+    starts the progress lines (default: the support)."""
     _check_start(start, tolerance)
-    label = params.support.kind.value
     low, high, estimate, runs = _bracket(
-        params, start, tolerance, max_rounds, run_at, label, progress
+        params, start, tolerance, max_rounds, run_at, label or params.support.kind.value, progress
     )
     on_rollers = params.support.kind.value == "rollers"
     kind = params.rig_or_ideal.drive if on_rollers else DriveKind.IDEAL
