@@ -51,6 +51,17 @@ class MaterialParams:
     youngs_modulus: float  # E [Pa]
     poisson_ratio: float  # nu [-], in [0, 0.5)
     friction_coefficient: float  # mu [-], > 0
+    # Prescribed linear creep coefficients per wheel [N] (0: Kalker's at the current patch,
+    # the default). A set that gives them (the Cooperrider benchmark's f = G pi a_e b_e / c)
+    # has them used by the linear and the Vermeulen-Johnson laws in place of Kalker's f11, f22
+    # (and no spin coefficients f23, f33); ``forces.build_contact_setup`` packs them.
+    creep_coefficient_longitudinal: float = 0.0  # f11 [N], on the longitudinal creepage
+    creep_coefficient_lateral: float = 0.0  # f22 [N], on the lateral creepage
+
+    @property
+    def prescribed_creep(self) -> bool:
+        """True when the set prescribes its linear creep coefficients (both > 0)."""
+        return self.creep_coefficient_longitudinal > 0.0 and self.creep_coefficient_lateral > 0.0
 
     @property
     def shear_modulus(self) -> float:
@@ -139,6 +150,14 @@ class ContactParamSet:
             raise ContactInputError(
                 f"material.poisson_ratio must be in [0, 0.5), got {m.poisson_ratio!r}"
             )
+        for name, value in (
+            ("material.creep_coefficient_longitudinal", m.creep_coefficient_longitudinal),
+            ("material.creep_coefficient_lateral", m.creep_coefficient_lateral),
+        ):
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ContactInputError(
+                    f"{name} must be a finite number >= 0 [N] (0: Kalker's), got {value!r}"
+                )
         if not (math.isfinite(f.stiffness) and f.stiffness >= 0.0):
             raise ContactInputError(
                 f"flange.stiffness must be a finite number >= 0 [N/m], got {f.stiffness!r}"

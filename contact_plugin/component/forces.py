@@ -70,9 +70,11 @@ from contact_plugin.kernel_cache import njit
 from contact_plugin.mechanics.creep import (
     MODEL_FASTRIP,
     MODEL_FASTSIM,
+    MODEL_LINEAR,
     MODEL_POLACH,
     MODEL_TABLE,
     MODEL_USER,
+    MODEL_VERMEULEN_JOHNSON,
     CreepModel,
     creep_forces_nb,
 )
@@ -91,6 +93,7 @@ from contact_plugin.mechanics.polach import (
     polach_forces_nb,
     polach_forces_ref,
 )
+from contact_plugin.mechanics.vermeulen_johnson import vermeulen_johnson_forces_nb
 from contact_plugin.records import ContactParams
 
 if TYPE_CHECKING:
@@ -123,9 +126,13 @@ class ContactParam(IntEnum):
     POLACH_A = 18  # Polach's A = mu_inf / mu0 [-]
     POLACH_B = 19  # Polach's B [s/m]; the slip velocity is w = SPEED * s_C
     USER_LAW = 20  # address of a user law's cfunc (MODEL = creep.MODEL_USER), 0: none
+    # prescribed linear creep coefficients per wheel [N] (MaterialParams), 0: Kalker's at the
+    # patch; used by the linear and the Vermeulen-Johnson laws (_prescribed_creep_nb)
+    CREEP_F11 = 21  # f11 [N], longitudinal
+    CREEP_F22 = 22  # f22 [N], lateral
 
 
-N_CONTACT = 21
+N_CONTACT = 23
 
 
 class WheelOut(IntEnum):
@@ -242,6 +249,9 @@ def build_contact_setup(
     c[ContactParam.POLACH_KS] = polach.k_s
     c[ContactParam.POLACH_A] = polach.a_ratio
     c[ContactParam.POLACH_B] = polach.b_decay
+    if mat.prescribed_creep:
+        c[ContactParam.CREEP_F11] = mat.creep_coefficient_longitudinal
+        c[ContactParam.CREEP_F22] = mat.creep_coefficient_lateral
     if user_law is not None:
         c[ContactParam.MODEL] = MODEL_USER
         c[ContactParam.USER_LAW] = float(user_law.address)
@@ -360,6 +370,13 @@ def creep_law_nb(contact, law, a, b, normal, vx, vy, spin):
             a, b, normal, mu, g, c11, c22, c23, vx, vy, spin, int(contact[ContactParam.NX]),
             int(contact[ContactParam.NY]), none, none, none, none, none, none,
         )  # fmt: skip
+    if contact[ContactParam.CREEP_F11] > 0.0 and (
+        model == MODEL_LINEAR or model == MODEL_VERMEULEN_JOHNSON
+    ):
+        return _prescribed_creep_nb(
+            model, contact[ContactParam.CREEP_F11], contact[ContactParam.CREEP_F22], mu, normal,
+            vx, vy,
+        )  # fmt: skip
     if model == MODEL_USER:
         return call_user_law_nb(
             int(contact[ContactParam.USER_LAW]), vx, vy, spin, a, b, normal, mu, g, nu,
@@ -369,6 +386,17 @@ def creep_law_nb(contact, law, a, b, normal, vx, vy, spin):
         model, a, b, normal, mu, contact[ContactParam.E], nu, vx, vy, spin,
         int(contact[ContactParam.NX]), int(contact[ContactParam.NY]), False,
     )  # fmt: skip
+
+
+@njit(cache=True)
+def _prescribed_creep_nb(model, f11, f22, mu, normal, vx, vy):
+    """The linear (``MODEL_LINEAR``) or the Vermeulen-Johnson law with the prescribed
+    coefficients f11, f22 [N] of the settings (``ContactParam.CREEP_F11``/``CREEP_F22``): (Tx
+    [N], Ty [N], Mz = 0, adhesion); the spin creepage takes no part (no f23, f33), as in the
+    Cooperrider benchmark (Kaas-Petersen 1986)."""
+    if model == MODEL_VERMEULEN_JOHNSON:
+        return vermeulen_johnson_forces_nb(f11, f22, mu, normal, vx, vy)
+    return -f11 * vx, -f22 * vy, 0.0, 1.0
 
 
 @njit(cache=True)
@@ -551,6 +579,11 @@ def creep_law_ref(
             unpack_table(law), a, b, normal, mu, g, nu, vx, vy, spin,
             int(contact[ContactParam.NX]), int(contact[ContactParam.NY]),
         )  # fmt: skip
+    f11, f22 = float(contact[ContactParam.CREEP_F11]), float(contact[ContactParam.CREEP_F22])
+    if f11 > 0.0 and model == CreepModel.VERMEULEN_JOHNSON.code:
+        return vermeulen_johnson_forces_ref(f11, f22, mu, normal, vx, vy)
+    if f11 > 0.0 and model == CreepModel.LINEAR.code:
+        return -f11 * vx, -f22 * vy, 0.0, 1.0
     if model == MODEL_USER:
         return call_user_law_ref(
             int(contact[ContactParam.USER_LAW]), vx, vy, spin, a, b, normal, mu, g, nu, speed

@@ -40,7 +40,7 @@ from contact_plugin.component.pairs import (
 )
 from contact_plugin.component.profile_law import CONTACT_REGION
 from contact_plugin.errors import ContactInputError
-from contact_plugin.geometry.contact import MODEL_EXACT, MODEL_PAPER
+from contact_plugin.geometry.contact import MODEL_EXACT, MODEL_KNIFE_EDGE, MODEL_PAPER
 from contact_plugin.kernel_cache import njit
 from contact_plugin.mechanics.creep import MODEL_FASTRIP, MODEL_USER
 
@@ -129,7 +129,7 @@ def block_problem_nb(block, nbody, nv, nq, nuserdata):
         model, geometry = contact[ContactParam.MODEL], contact[ContactParam.GEOMETRY_MODEL]
         if not (_whole(model) and 0 <= model <= MODEL_FASTRIP):
             return 12
-        if geometry != MODEL_EXACT and geometry != MODEL_PAPER:
+        if geometry != MODEL_EXACT and geometry != MODEL_PAPER and geometry != MODEL_KNIFE_EDGE:
             return 12
         for grid in (ContactParam.NX, ContactParam.NY):
             if not (_whole(contact[grid]) and 1 <= contact[grid] <= MAX_GRID):

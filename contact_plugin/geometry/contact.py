@@ -20,7 +20,7 @@ Simulation entry point (numba, allocation-free)::
     out = np.zeros(N_OUT); warm = np.zeros(2)
     wheel_contact(centre, rot, linvel, angvel, side, gp, speed, model, warm, out)
 
-``model``: MODEL_EXACT (0) or MODEL_PAPER (1) (``GeometryModel.code``). ``out`` layout: OUT_*
+``model``: MODEL_EXACT (0), MODEL_PAPER (1) or MODEL_KNIFE_EDGE (2) (``GeometryModel.code``). ``out`` layout: OUT_*
 constants (contact point, normal, tangents, support point, gap, radii, contact angle, A, B,
 shifts, creepages vx, vy, spin). ``warm`` holds the Newton start (s, theta) per wheel, in/out.
 """
@@ -54,6 +54,7 @@ __all__ = [
     "N_OUT",
     "MODEL_EXACT",
     "MODEL_PAPER",
+    "MODEL_KNIFE_EDGE",
     "GeometryModel",
     "PaperCoefficients",
     "paper_coefficients",
@@ -73,6 +74,7 @@ __all__ = [
 
 MODEL_EXACT = 0
 MODEL_PAPER = 1
+MODEL_KNIFE_EDGE = 2  # conical wheels on knife-edge rails (knife_edge_contact_kernel)
 
 
 class GeometryModel(Enum):
@@ -80,11 +82,16 @@ class GeometryModel(Enum):
 
     EXACT = "exact"
     PAPER = "paper"
+    KNIFE_EDGE = "knife-edge"
 
     @property
     def code(self) -> int:
         """The integer flag the numba entry point takes."""
-        return MODEL_EXACT if self is GeometryModel.EXACT else MODEL_PAPER
+        return {
+            GeometryModel.EXACT: MODEL_EXACT,
+            GeometryModel.PAPER: MODEL_PAPER,
+            GeometryModel.KNIFE_EDGE: MODEL_KNIFE_EDGE,
+        }[self]
 
 
 def pack_geometry(params: ContactParams) -> np.ndarray:
@@ -209,18 +216,89 @@ def paper_contact_kernel(centre, rot, linvel, angvel, side, gp, speed, out):
 
 
 @njit(cache=True)
+def knife_edge_contact_kernel(centre, rot, linvel, angvel, side, gp, speed, out):
+    """Conical wheels on knife-edge rails, the kinematics of the Cooperrider benchmark
+    (Cooperrider 1972; Kaas-Petersen 1986): constant conicity lambda = tan(gamma0), the
+    contact on the wheel at the fixed lateral arm a0, the normal vertical (a fixed contact
+    angle of zero: no gravitational stiffness), no spin creepage, the patch of the nominal
+    contact. Per wheel (sigma = -1 right, +1 left; v the lateral displacement):
+
+        r_j = r0 + sigma lambda v                 rolling radius (for the creepage only)
+        gap = z_P + r0,  P = c + R (xi*, sigma a0, -r0)   the wheel's point above the rail
+        vx = (r0 - r_j)(1/r0 + kappa) + u'/V + r_j chi'/V - sigma a0 psi'/V
+        vy = v'/V - psi,   spin = 0
+
+    (on track, vx = -sigma (a0 psi'/V + lambda v / r0) + the spin perturbation: the benchmark's
+    creepages). The rolling-radius change does not move the wheel vertically, so the wheelset
+    keeps its roll (no kinematic roll, as in the benchmark's equations). On rollers
+    (kappa = 1/r_r > 0) the contact moves along the roller with the wheelset's longitudinal
+    position and yaw as in the paper model with gamma0 -> 0 in the contact location
+    (``paper_contact_kernel``), and the normal tilts with it."""
+    sg = -1.0 if side == 0 else 1.0
+    f = spin_free_frame(rot)
+    r0 = gp[GeometryParam.R0]
+    a0 = gp[GeometryParam.A0]
+    kappa = gp[GeometryParam.KAPPA]
+    lam = gp[GeometryParam.TAN]
+    u = centre[0]
+    v = centre[1]
+    psi = math.atan2(f[3], f[0])
+    r_j = r0 + sg * lam * v
+    den = 1.0 + r0 * kappa
+    xi_star = r0 * kappa * (-u + sg * a0 * psi) / den
+    xi = (u - sg * a0 * psi) / den
+    nx = kappa * xi
+    nz = 1.0
+    nn = math.sqrt(nx * nx + nz * nz)
+    nx /= nn
+    nz /= nn
+    px = centre[0] + f[0] * xi_star + f[1] * sg * a0 - f[2] * r0
+    py = centre[1] + f[3] * xi_star + f[4] * sg * a0 - f[5] * r0
+    pz = centre[2] + f[6] * xi_star + f[7] * sg * a0 - f[8] * r0
+    gap = pz + r0
+    write_contact_frame(px, py, pz, nx, 0.0, nz, gap, out)
+    out[GeometryOut.RW] = r_j
+    out[GeometryOut.SUPPORT_DR] = r0 - r_j
+    curv = kappa / (1.0 + kappa * (r0 - r_j))
+    out[GeometryOut.SUPPORT_CURV] = curv
+    out[GeometryOut.ANGLE] = 0.0
+    out[GeometryOut.A] = 0.5 * (1.0 / r0 + kappa)
+    out[GeometryOut.B] = 0.5 / gp[GeometryParam.CROWN]
+    out[GeometryOut.XI_STAR] = xi_star
+    out[GeometryOut.XI] = xi
+    out[GeometryOut.LATPOS] = a0
+    cphi = math.sqrt(f[1] * f[1] + f[4] * f[4])
+    theta_dot = (-angvel[0] * f[3] + angvel[1] * f[0]) / cphi
+    psi_dot = angvel[2] - theta_dot * f[7]
+    chi_dot = speed / r0 - theta_dot
+    out[GeometryOut.VX] = (
+        (r0 - r_j) * (1.0 / r0 + kappa)
+        + linvel[0] / speed
+        + r_j * chi_dot / speed
+        - sg * a0 * psi_dot / speed
+    )
+    out[GeometryOut.VY] = linvel[1] / speed - psi
+    out[GeometryOut.SPIN] = 0.0
+    out[GeometryOut.ITER] = 0.0
+
+
+@njit(cache=True)
 def wheel_contact(centre, rot, linvel, angvel, side, gp, speed, model, warm, out):
     """One wheel's contact geometry and creepages (the simulation's per-step call).
 
     Arguments (world = track frame, SI): ``centre`` (3,) wheelset centre [m]; ``rot`` (3, 3)
     world <- body (body y = axle); ``linvel`` (3,) centre velocity [m/s]; ``angvel`` (3,)
     angular velocity [rad/s] (world axes); ``side`` 0 right / 1 left; ``gp`` from
-    ``pack_geometry``; ``speed`` V [m/s] > 0; ``model`` MODEL_EXACT / MODEL_PAPER; ``warm`` (2,)
+    ``pack_geometry``; ``speed`` V [m/s] > 0; ``model`` MODEL_EXACT / MODEL_PAPER /
+    MODEL_KNIFE_EDGE; ``warm`` (2,)
     Newton start (s [m], theta [rad]), updated (exact model only); ``out`` (N_OUT,) filled.
     Returns the Newton iteration count (negative: not converged; 0 for the paper model).
     """
     if model == MODEL_PAPER:
         paper_contact_kernel(centre, rot, linvel, angvel, side, gp, speed, out)
+        return 0
+    if model == MODEL_KNIFE_EDGE:
+        knife_edge_contact_kernel(centre, rot, linvel, angvel, side, gp, speed, out)
         return 0
     iters = exact_search(centre, rot, side, gp, warm, out)
     creepage_kernel(centre, linvel, angvel, gp, speed, out)
@@ -262,6 +340,8 @@ def wheel_contact_ref(
         )
         out[GeometryOut.VX], out[GeometryOut.VY], out[GeometryOut.SPIN] = vx, vy, spin
         return out
+    if model == MODEL_KNIFE_EDGE:
+        return _knife_edge_ref(centre, rot, linvel, angvel, side, gp, speed)
     sg = -1.0 if side == 0 else 1.0
     r0, a0, g0, kappa, lam = (
         gp[GeometryParam.R0],
@@ -321,6 +401,59 @@ def wheel_contact_ref(
         -psi + (1.0 + gp[GeometryParam.A0C] * (r_j + g0 * a_j)) * linvel[1] / speed
     )
     out[GeometryOut.SPIN] = -sg * g0 * (1.0 / r0 + kappa)
+    return out
+
+
+def _knife_edge_ref(
+    centre: np.ndarray,
+    rot: np.ndarray,
+    linvel: np.ndarray,
+    angvel: np.ndarray,
+    side: int,
+    gp: np.ndarray,
+    speed: float,
+) -> np.ndarray:
+    """Vector form of ``knife_edge_contact_kernel`` (the twin ``wheel_contact_ref`` calls)."""
+    sg = -1.0 if side == 0 else 1.0
+    r0, a0, kappa, lam = (float(gp[k]) for k in (GeometryParam.R0, GeometryParam.A0,
+                                                 GeometryParam.KAPPA, GeometryParam.TAN))  # fmt: skip
+    phi, psi = angles_from_rotation(rot)
+    frame = rotation_from_angles(phi, psi)
+    u, v = float(centre[0]), float(centre[1])
+    r_j = r0 + sg * lam * v
+    xi_star = r0 * kappa * (-u + sg * a0 * psi) / (1.0 + r0 * kappa)
+    xi = (u - sg * a0 * psi) / (1.0 + r0 * kappa)
+    n = np.array([kappa * xi, 0.0, 1.0])
+    n /= np.linalg.norm(n)
+    p = centre + frame @ np.array([xi_star, sg * a0, -r0])
+    gap = float(p[2] + r0)
+    t_x = np.array([1.0, 0.0, 0.0]) - n[0] * n
+    t_x /= np.linalg.norm(t_x)
+    out = np.zeros(N_OUT)
+    out[GeometryOut.P : GeometryOut.P + 3] = p
+    out[GeometryOut.N : GeometryOut.N + 3] = n
+    out[GeometryOut.TX : GeometryOut.TX + 3] = t_x
+    out[GeometryOut.TY : GeometryOut.TY + 3] = np.cross(n, t_x)
+    out[GeometryOut.Q : GeometryOut.Q + 3] = p - gap * n
+    out[GeometryOut.GAP] = gap
+    out[GeometryOut.RW] = r_j
+    out[GeometryOut.SUPPORT_DR] = r0 - r_j
+    out[GeometryOut.SUPPORT_CURV] = kappa / (1.0 + kappa * (r0 - r_j))
+    out[GeometryOut.A] = 0.5 * (1.0 / r0 + kappa)
+    out[GeometryOut.B] = 0.5 / gp[GeometryParam.CROWN]
+    out[GeometryOut.XI_STAR] = xi_star
+    out[GeometryOut.XI] = xi
+    out[GeometryOut.LATPOS] = a0
+    basis = np.column_stack([np.array([0.0, 0.0, 1.0]), frame[:, 0], frame[:, 1]])
+    psi_dot, _phi_dot, theta_dot = np.linalg.solve(basis, angvel)
+    chi_dot = speed / r0 - theta_dot
+    out[GeometryOut.VX] = (
+        (r0 - r_j) * (1.0 / r0 + kappa)
+        + linvel[0] / speed
+        + r_j * chi_dot / speed
+        - sg * a0 * psi_dot / speed
+    )
+    out[GeometryOut.VY] = linvel[1] / speed - psi
     return out
 
 

@@ -160,6 +160,8 @@ _BOUNDS: dict[str, tuple[float, bool] | None] = {
     "material.youngs_modulus": _POSITIVE,
     "material.poisson_ratio": _NON_NEGATIVE,
     "material.friction_coefficient": _POSITIVE,
+    "material.creep_coefficient_longitudinal": _NON_NEGATIVE,
+    "material.creep_coefficient_lateral": _NON_NEGATIVE,
     "load.extra_axle_load": _NON_NEGATIVE,
     "load.gravity": _POSITIVE,
     "suspension.lateral_stiffness": _NON_NEGATIVE,
@@ -191,6 +193,8 @@ _UPPER: dict[str, tuple[float, bool, str]] = {
     ),
     "material.youngs_modulus": (1.0e13, True, "diamond is 1.2e12 Pa"),
     "material.friction_coefficient": (2.0, True, "clean metals in vacuum reach ~1.5"),
+    "material.creep_coefficient_longitudinal": (1.0e10, True, "Kalker's are ~1e7 N per wheel"),
+    "material.creep_coefficient_lateral": (1.0e10, True, "Kalker's are ~1e7 N per wheel"),
     "load.extra_axle_load": (1.0e7, True, "1000 t on one axle; heavy haul is ~0.4 MN"),
     "load.gravity": (100.0, True, "10 g"),
     "suspension.lateral_stiffness": (1.0e10, True, "stiffer than the Hertz contact (~1e9 N/m)"),
@@ -345,6 +349,9 @@ def params_from_dict(raw: dict[str, Any], source: str = "<dict>") -> Params:
         for f in fields(cls):
             dotted = f"{section}.{f.name}"
             if f.name not in values:
+                if f.default is not dataclasses.MISSING:  # optional keys (prescribed creep coefficients)
+                    kwargs[f.name] = f.default
+                    continue
                 raise ParameterError(f"{source}: missing parameter '{dotted}'")
             if dotted == "support.kind":
                 kwargs[f.name] = _parse_support_kind(values[f.name], dotted)
