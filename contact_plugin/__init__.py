@@ -29,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from contact_plugin.component.forces import N_CONTACT as N_CONTACT
+    from contact_plugin.component.forces import creep_law_ref as creep_law_ref
     from contact_plugin.component.forces import N_WHEEL_OUTPUTS as N_WHEEL_OUTPUTS
     from contact_plugin.component.forces import WHEEL_OUTPUT_NAMES as WHEEL_OUTPUT_NAMES
     from contact_plugin.component.forces import ContactParam as ContactParam
@@ -208,6 +209,7 @@ _FACE: dict[str, tuple[str, str]] = {
     "build_contact_setup": ("contact_plugin.component.forces", "build_contact_setup"),
     "with_law": ("contact_plugin.component.forces", "with_law"),
     "ContactParam": ("contact_plugin.component.forces", "ContactParam"),
+    "creep_law_ref": ("contact_plugin.component.forces", "creep_law_ref"),
     "N_CONTACT": ("contact_plugin.component.forces", "N_CONTACT"),
     "WheelOut": ("contact_plugin.component.forces", "WheelOut"),
     "N_WHEEL_OUTPUTS": ("contact_plugin.component.forces", "N_WHEEL_OUTPUTS"),
@@ -294,6 +296,7 @@ __all__ = [
     "ContactInputError",
     "ContactOut",
     "ContactParam",
+    "creep_law_ref",
     "ContactParamSet",
     "ContactParams",
     "ContactSetup",

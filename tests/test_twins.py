@@ -171,6 +171,10 @@ TWINS: dict[str, tuple[str, str]] = {
         "influence", f"{EXACT}::test_influence_twins_agree"),
     "geometry.contact.wheel_contact": ("wheel_contact_ref", GEOMETRY),
     "geometry.contact.paper_contact_kernel": ("wheel_contact_ref", GEOMETRY),
+    "geometry.contact.knife_edge_contact_kernel": (
+        "wheel_contact_ref",
+        "tests/contact_plugin/geometry/test_knife_edge.py::"
+        "test_knife_edge_contact_kernel_equals_its_twin"),
     "geometry.exact.exact_search": ("wheel_contact_ref", GEOMETRY),
     "geometry.exact.spin_free_frame": ("wheel_contact_ref", GEOMETRY),
     "geometry.exact.write_contact_frame": ("wheel_contact_ref", GEOMETRY),

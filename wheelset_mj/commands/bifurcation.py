@@ -52,7 +52,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--kinematics",
-        choices=["paper", "exact"],
+        choices=["paper", "exact", "knife-edge"],
         default="exact",
         help="contact kinematics (default: exact)",
     )

@@ -10,6 +10,9 @@ from contact_plugin import (
     POLACH_SETS,
     CreepForceModel,
     CreepLaw,
+    CreepModel,
+    build_contact_setup,
+    creep_law_ref,
     make_creep_model,
     make_variant_law,
     nominal_contact,
@@ -21,6 +24,36 @@ from wheelset_mj.commands.common import dump_json, params_from_args
 from wheelset_mj.commands.option_bounds import check_creepages, check_grid, check_normal_load
 
 CREEP_TABLE_FILE = ("tables", "creep_table.npz")
+PRESCRIBED_LAWS = ("linear", "vermeulen-johnson")  # the laws that use a set's coefficients
+
+
+def _coefficients_in_use(
+    params: Any, co: Any, a_over_b: float, prescribed: bool, law: str
+) -> dict[str, Any]:
+    """Which linear creep coefficients the law uses and where they come from: the parameter
+    set's prescribed f11, f22 (no spin terms) with the linear and Vermeulen-Johnson laws,
+    else Kalker's at the patch (a prescribed pair is then ignored, and said so)."""
+    m = params.material
+    if prescribed:
+        return {
+            "kind": "prescribed",
+            "source": f"{params.source}: material.creep_coefficient_longitudinal/lateral",
+            "f11": m.creep_coefficient_longitudinal,
+            "f22": m.creep_coefficient_lateral,
+            "f23": 0.0,
+            "f33": 0.0,
+        }
+    note = ""
+    if m.prescribed_creep:
+        note = f" (the set's prescribed coefficients are not used by the {law} law)"
+    return {
+        "kind": "kalker",
+        "source": f"Kalker's coefficients at the patch, a/b = {a_over_b:.4f}{note}",
+        "f11": co.f11,
+        "f22": co.f22,
+        "f23": co.f23,
+        "f33": co.f33,
+    }
 
 
 def add_law_arguments(p: argparse.ArgumentParser) -> None:
@@ -129,6 +162,16 @@ def run(args: argparse.Namespace) -> int:
     m = params.material
     model = law_from_args(args, m.youngs_modulus, m.poisson_ratio)
     f = model.forces(patch.a, patch.b, patch.normal_load, m.friction_coefficient, vx, vy, spin)
+    forces = {"Tx": f.tx, "Ty": f.ty, "Mz": f.mz}
+    adhesion = f.adhesion_fraction
+    prescribed = m.prescribed_creep and args.model in PRESCRIBED_LAWS
+    if prescribed:  # the kernel's law with the set's coefficients (forces.creep_law_nb)
+        setup = build_contact_setup(params, 1.0, CreepModel(args.model))
+        tx, ty, mz, adhesion = creep_law_ref(
+            setup.contact, setup.law_data, patch.a, patch.b, patch.normal_load, vx, vy, spin
+        )
+        forces = {"Tx": tx, "Ty": ty, "Mz": mz}
+    in_use = _coefficients_in_use(params, co, patch.a_over_b, prescribed, args.model)
     payload: dict[str, Any] = {
         "normal_load": patch.normal_load,
         "a": patch.a,
@@ -144,8 +187,9 @@ def run(args: argparse.Namespace) -> int:
         "f33": co.f33,
         "creepage": {"longitudinal": vx, "lateral": vy, "spin": spin},
         "friction_coefficient": m.friction_coefficient,
-        "forces": {"Tx": f.tx, "Ty": f.ty, "Mz": f.mz},
-        "adhesion_fraction": f.adhesion_fraction,
+        "creep_coefficients": in_use,
+        "forces": forces,
+        "adhesion_fraction": adhesion,
     }
     if args.json:
         print(dump_json(payload))
@@ -158,9 +202,11 @@ def run(args: argparse.Namespace) -> int:
         f"C11 = {co.c11:.4f}, C22 = {co.c22:.4f}, C23 = {co.c23:.4f}, C33 = {co.c33:.4f}",
         f"f11 = {co.f11:.4g} N, f22 = {co.f22:.4g} N, f23 = {co.f23:.4g} N m, "
         f"f33 = {co.f33:.4g} N m^2",
+        f"coefficients in use: {in_use['source']} (f11 = {in_use['f11']:.4g} N, "
+        f"f22 = {in_use['f22']:.4g} N)",
         f"creepage vx = {vx:g}, vy = {vy:g}, spin = {spin:g} 1/m",
-        f"Tx = {f.tx:.1f} N, Ty = {f.ty:.1f} N, Mz = {f.mz:.3f} N m, "
-        f"adhesion fraction = {f.adhesion_fraction:.3f}",
+        f"Tx = {forces['Tx']:.1f} N, Ty = {forces['Ty']:.1f} N, Mz = {forces['Mz']:.3f} N m, "
+        f"adhesion fraction = {adhesion:.3f}",
     ]
     print("\n".join(lines))
     return 0

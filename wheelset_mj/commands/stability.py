@@ -26,9 +26,11 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--kinematics",
-        choices=["paper", "exact"],
+        choices=["paper", "exact", "knife-edge"],
         default="paper",
-        help="contact kinematics filling the linear model (default: paper)",
+        help="contact kinematics filling the linear model (default: paper); knife-edge (the "
+        "Cooperrider benchmark's conical wheels on knife-edge rails) has no closed form: it "
+        "linearises the vehicle's MuJoCo model, the single wheelset's too",
     )
     p.add_argument(
         "--model",
@@ -93,9 +95,13 @@ def _run_vehicle(args: argparse.Namespace, speeds: Any) -> int:
     from wheelset_mj.analysis.stability.any_model import critical_speed
     from wheelset_mj.analysis.stability.rig_vs_track import linear_factory
 
+    from wheelset_mj.vehicles.data import load_vehicle
+
     vehicle, params = vehicle_params_from_args(args)
+    if vehicle is None:  # the single wheelset with the knife-edge kinematics
+        vehicle = load_vehicle("wheelset")
     grid = speeds[:: max(1, -(-len(speeds) // 40))]  # <= 40 brackets; brentq refines
-    kin = "exact" if args.kinematics == "exact" else "paper"
+    kin = args.kinematics
     factory = linear_factory(params, vehicle, kin, args.creep_model)
     crit = critical_speed(factory, grid, band=VEHICLE_BAND)
     at = crit.at_critical
@@ -176,8 +182,8 @@ def run(args: argparse.Namespace) -> int:
     from wheelset_mj.output.figures import plot_stability
 
     speeds = parse_speed_range(args.speeds)
-    if is_general_vehicle(args):
-        stability_resume.refuse(args, f"--vehicle {args.vehicle}")
+    if is_general_vehicle(args) or args.kinematics == "knife-edge":
+        stability_resume.refuse(args, f"--vehicle {args.vehicle} --kinematics {args.kinematics}")
         return _run_vehicle(args, speeds)
     from wheelset_mj.commands import stability_driven
 

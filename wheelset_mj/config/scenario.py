@@ -46,7 +46,7 @@ from wheelset_mj.config.run import RunConfig
 from wheelset_mj.errors import ScenarioError
 
 VALID_CREEP_MODELS = ("linear", "fastsim", "fastrip", "saturated", "polach", "table")
-VALID_KINEMATICS = ("exact", "paper")
+VALID_KINEMATICS = ("exact", "paper", "knife-edge")
 VALID_SUPPORTS = ("track", "rollers")
 MAX_DURATION = 1.0e5  # [s] about 28 h of simulated time: far beyond any hunting study
 MAX_SAMPLE_RATE = 1.0e6  # [Hz] beyond this samples are finer than any stable time step
