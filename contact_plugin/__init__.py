@@ -29,13 +29,13 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from contact_plugin.component.forces import N_CONTACT as N_CONTACT
-    from contact_plugin.component.forces import creep_law_ref as creep_law_ref
     from contact_plugin.component.forces import N_WHEEL_OUTPUTS as N_WHEEL_OUTPUTS
     from contact_plugin.component.forces import WHEEL_OUTPUT_NAMES as WHEEL_OUTPUT_NAMES
     from contact_plugin.component.forces import ContactParam as ContactParam
     from contact_plugin.component.forces import ContactSetup as ContactSetup
     from contact_plugin.component.forces import WheelOut as WheelOut
     from contact_plugin.component.forces import build_contact_setup as build_contact_setup
+    from contact_plugin.component.forces import creep_law_ref as creep_law_ref
     from contact_plugin.component.forces import flange_force as flange_force
     from contact_plugin.component.forces import flange_force_nb as flange_force_nb
     from contact_plugin.component.forces import wheel_forces_law_nb as wheel_forces_law_nb

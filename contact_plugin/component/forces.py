@@ -370,9 +370,8 @@ def creep_law_nb(contact, law, a, b, normal, vx, vy, spin):
             a, b, normal, mu, g, c11, c22, c23, vx, vy, spin, int(contact[ContactParam.NX]),
             int(contact[ContactParam.NY]), none, none, none, none, none, none,
         )  # fmt: skip
-    if contact[ContactParam.CREEP_F11] > 0.0 and (
-        model == MODEL_LINEAR or model == MODEL_VERMEULEN_JOHNSON
-    ):
+    prescribed_law = model == MODEL_LINEAR or model == MODEL_VERMEULEN_JOHNSON  # noqa: SIM109
+    if contact[ContactParam.CREEP_F11] > 0.0 and prescribed_law:
         return _prescribed_creep_nb(
             model, contact[ContactParam.CREEP_F11], contact[ContactParam.CREEP_F22], mu, normal,
             vx, vy,

@@ -20,7 +20,8 @@ Simulation entry point (numba, allocation-free)::
     out = np.zeros(N_OUT); warm = np.zeros(2)
     wheel_contact(centre, rot, linvel, angvel, side, gp, speed, model, warm, out)
 
-``model``: MODEL_EXACT (0), MODEL_PAPER (1) or MODEL_KNIFE_EDGE (2) (``GeometryModel.code``). ``out`` layout: OUT_*
+``model``: MODEL_EXACT (0), MODEL_PAPER (1) or MODEL_KNIFE_EDGE (2)
+(``GeometryModel.code``). ``out`` layout: OUT_*
 constants (contact point, normal, tangents, support point, gap, radii, contact angle, A, B,
 shifts, creepages vx, vy, spin). ``warm`` holds the Newton start (s, theta) per wheel, in/out.
 """
@@ -415,8 +416,8 @@ def _knife_edge_ref(
 ) -> np.ndarray:
     """Vector form of ``knife_edge_contact_kernel`` (the twin ``wheel_contact_ref`` calls)."""
     sg = -1.0 if side == 0 else 1.0
-    r0, a0, kappa, lam = (float(gp[k]) for k in (GeometryParam.R0, GeometryParam.A0,
-                                                 GeometryParam.KAPPA, GeometryParam.TAN))  # fmt: skip
+    r0, a0 = float(gp[GeometryParam.R0]), float(gp[GeometryParam.A0])
+    kappa, lam = float(gp[GeometryParam.KAPPA]), float(gp[GeometryParam.TAN])
     phi, psi = angles_from_rotation(rot)
     frame = rotation_from_angles(phi, psi)
     u, v = float(centre[0]), float(centre[1])

@@ -94,7 +94,6 @@ def _run_vehicle(args: argparse.Namespace, speeds: Any) -> int:
     hunting band ``VEHICLE_BAND``), at the linearisation time step of the report."""
     from wheelset_mj.analysis.stability.any_model import critical_speed
     from wheelset_mj.analysis.stability.rig_vs_track import linear_factory
-
     from wheelset_mj.vehicles.data import load_vehicle
 
     vehicle, params = vehicle_params_from_args(args)

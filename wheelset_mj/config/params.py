@@ -349,7 +349,7 @@ def params_from_dict(raw: dict[str, Any], source: str = "<dict>") -> Params:
         for f in fields(cls):
             dotted = f"{section}.{f.name}"
             if f.name not in values:
-                if f.default is not dataclasses.MISSING:  # optional keys (prescribed creep coefficients)
+                if f.default is not dataclasses.MISSING:  # optional (prescribed creep coefficients)
                     kwargs[f.name] = f.default
                     continue
                 raise ParameterError(f"{source}: missing parameter '{dotted}'")

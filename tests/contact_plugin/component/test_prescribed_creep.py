@@ -35,7 +35,8 @@ def test_the_benchmark_set_prescribes_g_pi_ab_over_c(cooperrider) -> None:
     assert m.prescribed_creep
     assert m.creep_coefficient_lateral == pytest.approx(G_PI_AB / 0.54219, rel=1e-5)
     assert m.creep_coefficient_longitudinal == pytest.approx(G_PI_AB / 0.60252, rel=1e-5)
-    assert cooperrider.normal_load_per_wheel * m.friction_coefficient == pytest.approx(1e4, rel=1e-5)
+    mu_n = cooperrider.normal_load_per_wheel * m.friction_coefficient
+    assert mu_n == pytest.approx(1e4, rel=1e-5)
 
 
 @pytest.mark.parametrize("law", [CreepModel.LINEAR, CreepModel.VERMEULEN_JOHNSON])

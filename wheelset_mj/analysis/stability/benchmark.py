@@ -57,7 +57,7 @@ class BenchmarkPoint:
     kinematics: str
     speed: float | None  # V_c [m/s]
     frequency: float | None  # [Hz]
-    mode: dict[str, tuple[float, float]]  # freedom -> (|amplitude| [-], phase [deg]) vs axle1/lateral
+    mode: dict[str, tuple[float, float]]  # freedom -> (|amplitude|, phase [deg]), axle1/lateral = 1
 
     @property
     def deviation(self) -> float | None:
@@ -82,7 +82,8 @@ def absolute_mode(
         lateral = get(f"{ws.name}/lateral")
         yaw = get(f"{ws.name}/yaw")
         while parent != "world":
-            lateral += get(f"{parent}/lateral") + x * get(f"{parent}/yaw") - z * get(f"{parent}/roll")
+            lateral += get(f"{parent}/lateral") + x * get(f"{parent}/yaw")
+            lateral -= z * get(f"{parent}/roll")
             yaw += get(f"{parent}/yaw")
             body = next(b for b in vehicle.bodies if b.name == parent)
             x, z = x + body.pos[0], z + body.pos[2]
