@@ -117,16 +117,15 @@ def test_rig_tends_to_track_as_roller_radius_grows():
     assert np.all(ratios[1:] > 2.5)  # O(1/r_r); the first step is still pre-asymptotic
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="benchmark NOT reproduced: with the suspension confirmed by DYTSI (docs/ERRATA.md "
-    "CB3) the linear critical speed is 54.7 m/s (paper) / 54.6 m/s (exact), not Hassard's "
-    "68.66 m/s; the wheel-rail values of Kaas-Petersen's table remain unverified",
-)
+@pytest.mark.slow
 def test_cooperrider_linear_critical_speed_is_hassards_hopf_point():
+    """The shipped bogie (the reconstructed benchmark set) with the default ``stability
+    --vehicle bogie`` kinematics (the paper's dicone on a crowned rail, not the benchmark's
+    knife edge) is within 1 % of the published Hopf point (measured -0.26 %); the benchmark's
+    own kinematics within 0.3 % (``tests/validation/test_cooperrider_independent.py``)."""
     params, bogie = load_params("cooperrider_bogie"), load_vehicle("bogie")
     crit = am.critical_speed(
-        linear_factory(params, bogie, "paper", "vermeulen-johnson"), [30.0, 60.0, 80.0, 120.0]
+        linear_factory(params, bogie, "paper", "vermeulen-johnson"), [40.0, 60.0, 80.0, 100.0]
     )
     assert crit.speed == pytest.approx(HASSARD_HOPF, rel=1e-2)
 
@@ -165,12 +164,13 @@ def test_stability_command_vehicle_bogie(capsys):
 
     from wheelset_mj.cli import main
 
-    assert main(["stability", "--vehicle", "bogie", "--speeds", "30:60:10", "--json"]) == 0
+    assert main(["stability", "--vehicle", "bogie", "--speeds", "60:80:10", "--json"]) == 0
     payload = json.loads(capsys.readouterr().out)
     params, bogie = load_params("cooperrider_bogie"), load_vehicle("bogie")
-    crit = am.critical_speed(linear_factory(params, bogie, "paper"), [30.0, 40.0, 50.0, 60.0])
+    crit = am.critical_speed(linear_factory(params, bogie, "paper"), [60.0, 70.0, 80.0])
     assert payload["vehicle"] == "bogie"
     assert payload["critical_speed"] == pytest.approx(crit.speed, rel=1e-6)
+    assert payload["critical_speed"] == pytest.approx(HASSARD_HOPF, rel=1e-2)
     assert main(["stability", "--vehicle", "no_such_vehicle"]) == 2
     err = capsys.readouterr().err.strip()
     assert "no_such_vehicle" in err and "\n" not in err

@@ -1,8 +1,9 @@
 """Nonlinear runs of the Cooperrider bogie through the general path (``RunSpec.vehicle``,
 ``Simulation(vehicle="bogie")``) and ``bifurcation --vehicle bogie``: small runs follow the
-linear eigenvalue of the same MuJoCo model, the Hopf point of this parameter set is
-supercritical (limit-cycle amplitude squared linear in V - V_c), the sweep's nonlinear bracket
-holds the linear critical speed, bad input is a one-line error."""
+linear eigenvalue of the same MuJoCo model; the benchmark's demonstration (the straight run
+survives a perturbation at 220 km/h, hunting takes over at 260 km/h); the hard loss of
+stability below the Hopf speed (a small disturbance decays while the flange limit cycle, once
+reached, persists); bad input is a one-line error."""
 
 import json
 
@@ -10,7 +11,7 @@ import numpy as np
 import pytest
 
 from wheelset_mj.analysis.hunting.runs import Branch, RunSpec, run_one
-from wheelset_mj.analysis.hunting.sweep import subcritical_speeds, sweep_cases, sweep_specs
+from wheelset_mj.analysis.hunting.sweep import sweep_cases, sweep_specs
 from wheelset_mj.analysis.signals import OscillationKind, fit_damped_sine
 from wheelset_mj.analysis.stability.any_model import critical_speed, hunting_eigen
 from wheelset_mj.analysis.stability.rig_vs_track import LINEAR_TIMESTEP, linear_factory
@@ -26,13 +27,14 @@ def cooperrider():
     return load_params("cooperrider_bogie"), load_vehicle("bogie")
 
 
-@pytest.mark.parametrize("speed", [50.0, 60.0])
+@pytest.mark.parametrize("speed", [62.0, 75.0])
 @pytest.mark.slow
 def test_small_run_follows_the_linear_hunting_eigenvalue(cooperrider, speed):
     """From v0 = 0.1 mm (creepages ~1e-4, the creep law linear) the front wheelset's lateral
     motion is the least-damped hunting mode of the any-model linearisation of the same model:
     a damped-sine fit over 1..3 s has its frequency within 1 % and its growth rate within 10 %
-    (the other modes' remainder), decaying at 50 m/s and growing at 60 m/s (V_c = 54.7 m/s)."""
+    (the other modes' remainder and the integrator's damping, ~0.06 1/s at 4 Hz and this dt),
+    decaying at 62 m/s and growing at 75 m/s (V_c = 68.5 m/s)."""
     params, bogie = cooperrider
     linear = hunting_eigen(linear_factory(params, bogie, "paper", LAW)(speed))
     sim = Simulation(
@@ -43,7 +45,7 @@ def test_small_run_follows_the_linear_hunting_eigenvalue(cooperrider, speed):
     fit = fit_damped_sine(result.time[late], result.lateral[late])
     assert fit.frequency == pytest.approx(linear.frequency, rel=1e-2)
     assert fit.growth_rate == pytest.approx(linear.growth_rate, rel=0.1)
-    assert np.sign(fit.growth_rate) == (1.0 if speed > 54.7 else -1.0)
+    assert np.sign(fit.growth_rate) == (1.0 if speed > 68.5 else -1.0)
 
 
 def test_specs_disturb_the_front_wheelset_by_the_wheelset_rules(cooperrider):
@@ -67,30 +69,41 @@ def _specs(params, bogie, speeds, **options):
 
 
 @pytest.mark.slow
-def test_sweep_brackets_the_linear_critical_speed_and_the_hopf_is_supercritical(cooperrider):
-    """Sweep at 50, 60, 65 m/s (the front wheelset's lateral relative to the frame classified,
-    as the report's section): both branches decay at 50 m/s (also from 1.5 x the flange
-    clearance: no coexisting flange limit cycle, so no hard loss of stability for this set),
-    both reach the same limit cycle above V_c, inside the flange clearance; the nonlinear
-    bracket (50, 60] holds the linear V_c, and A^2 grows like V - V_c (the normal form of a
-    supercritical Hopf point): A(65)^2 / A(60)^2 = (65 - V_c) / (60 - V_c) within 10 %."""
+def test_straight_run_survives_220_kmh_and_hunts_at_260_kmh(cooperrider):
+    """The benchmark's demonstration (knife-edge kinematics): at 220 km/h both disturbances
+    (0.5 mm and 1.5 x the flange clearance) return to the centre; at 260 km/h both settle on
+    one flange limit cycle (amplitude beyond the 9.1 mm dead band, into the flange)."""
     params, bogie = cooperrider
-    speeds = [50.0, 60.0, 65.0]
-    [(points, nonlinear)], _ = sweep_cases([_specs(params, bogie, speeds)], jobs=1)
-    vc = critical_speed(linear_factory(params, bogie, "paper", LAW), speeds).speed
-    assert vc == pytest.approx(54.72, abs=0.05)  # test_bogie.py's xfail documents the gap
-    assert nonlinear.bracket == (50.0, 60.0)
-    assert nonlinear.bracket[0] < vc <= nonlinear.bracket[1]
-    low, p60, p65 = points
-    assert low.small.kind is OscillationKind.DECAYED and not low.large.hunting
-    assert subcritical_speeds(points, vc) == ()
-    for p in (p60, p65):
-        assert p.small.kind is OscillationKind.LIMIT_CYCLE
-        assert p.large.kind is OscillationKind.LIMIT_CYCLE
-        assert p.large.amplitude == pytest.approx(p.small.amplitude, rel=2e-2)
-        assert p.small.amplitude < params.flange.clearance
-    ratio = (p65.small.amplitude / p60.small.amplitude) ** 2
-    assert ratio == pytest.approx((65.0 - vc) / (60.0 - vc), rel=0.1)
+    speeds = [220.0 / 3.6, 260.0 / 3.6]
+    specs = _specs(params, bogie, speeds, kinematics="knife-edge", measure="absolute")
+    [(points, nonlinear)], _ = sweep_cases([specs], jobs=1)
+    low, high = points
+    assert not low.small.hunting and not low.large.hunting
+    for outcome in (high.small, high.large):
+        assert outcome.kind is OscillationKind.LIMIT_CYCLE
+        assert outcome.amplitude > params.flange.clearance
+    assert high.large.amplitude == pytest.approx(high.small.amplitude, rel=2e-2)
+    assert nonlinear.bracket == pytest.approx(tuple(speeds))
+
+
+@pytest.mark.slow
+def test_hard_loss_of_stability_below_the_hopf_speed(cooperrider):
+    """At 67.5 m/s, below the linear Hopf speed 68.66 m/s (knife-edge): a small disturbance
+    decays, while the flange limit cycle reached at 72 m/s and slowed to 67.5 m/s persists
+    (``hunting.fold``); at 65.5 m/s, below the fold, that cycle collapses too."""
+    from wheelset_mj.analysis.hunting.fold import branch_run
+
+    params, bogie = cooperrider
+    vc = critical_speed(linear_factory(params, bogie, "knife-edge", LAW), [60.0, 70.0]).speed
+    assert vc == pytest.approx(68.66, rel=3e-3)
+    [(points, _)], _ = sweep_cases(
+        [_specs(params, bogie, [67.5], kinematics="knife-edge", measure="absolute")], jobs=1
+    )
+    assert not points[0].small.hunting
+    held = branch_run(params, bogie, 67.5, "knife-edge", LAW, start_speed=72.0)
+    assert held.on_branch and held.amplitude > params.flange.clearance
+    lost = branch_run(params, bogie, 65.5, "knife-edge", LAW, start_speed=72.0)
+    assert not lost.on_branch
 
 
 @pytest.mark.slow
@@ -100,7 +113,7 @@ def test_bifurcation_command_vehicle_bogie_json(capsys, cooperrider, tmp_path):
     from wheelset_mj.cli import main
 
     params, bogie = cooperrider
-    argv = ["bifurcation", "--vehicle", "bogie", "--speeds", "50:60:10", "--jobs", "1"]
+    argv = ["bifurcation", "--vehicle", "bogie", "--speeds", "60:70:10", "--jobs", "1"]
     argv += ["--creep-model", LAW]
     assert main([*argv, "--json", "--out", str(tmp_path)]) == 0
     payload = json.loads(capsys.readouterr().out)
@@ -111,13 +124,13 @@ def test_bifurcation_command_vehicle_bogie_json(capsys, cooperrider, tmp_path):
     assert payload["kinematics"] == "exact" and payload["linear_method"] == "any-model"
     top = payload["points"][-1]
     spec = RunSpec(
-        params, 60.0, Branch.SMALL, 5.0e-4, duration=8.0, creep_model=LAW, kinematics="exact",
+        params, 70.0, Branch.SMALL, 5.0e-4, duration=8.0, creep_model=LAW, kinematics="exact",
         vehicle=bogie,
     )  # fmt: skip
     direct = run_one(spec)  # --duration defaults to 8 s
     assert top["small"]["amplitude"] == direct.amplitude
     assert top["small"]["frequency"] == direct.frequency
-    assert payload["linear_critical_speed"] == pytest.approx(54.60, abs=0.05)
+    assert payload["linear_critical_speed"] == pytest.approx(68.35, abs=0.05)
     assert payload["hard_loss_of_stability"] is False
 
 
@@ -138,13 +151,13 @@ def test_bifurcation_bogie_bad_input_is_one_line(capsys):
 def test_sweep_cases_run_several_cases_in_one_map(cooperrider):
     """Two cases at the same speed in one map (2 processes): each sweep holds exactly its own
     case's runs, equal to ``run_one`` of the same specs in this process (deterministic), and
-    45 m/s lies between the rig's linear V_c (39.2 m/s, paper kinematics, r_r = 0.6 m) and the
-    track's (54.7 m/s): the small disturbance decays on track and grows on the rig."""
+    58 m/s lies between the rig's linear V_c (49.6 m/s, paper kinematics, r_r = 0.6 m) and the
+    track's (68.5 m/s): the small disturbance decays on track and grows on the rig."""
     params, bogie = cooperrider
     options = {"duration": 3.0, "max_duration": 3.0}
     cases = [
-        _specs(params, bogie, [45.0], **options),
-        _specs(params.with_support("rollers"), bogie, [45.0], **options),
+        _specs(params, bogie, [58.0], **options),
+        _specs(params.with_support("rollers"), bogie, [58.0], **options),
     ]
     (track, _), (rollers, _) = sweep_cases(cases, jobs=2)[0]
     for points, specs in zip((track, rollers), cases, strict=True):
