@@ -1,6 +1,7 @@
 """The bogie report section's figure (PNG, matplotlib Agg): the linear critical speeds of the
-bogie and of the single wheelset on track and rig, and the rig's gap to the track against the
-roller radius with a 1/r_r reference line."""
+bogie and of the single wheelset on track and rig, the rig's gap to the track against the
+roller radius with a 1/r_r reference line, and the Cooperrider benchmark's bifurcation diagram
+(both branches, the Hopf point and the fold)."""
 
 from __future__ import annotations
 
@@ -17,10 +18,15 @@ def plot_bogie_section(record: BogieSectionRecord, path: str) -> None:
     """Left: V_c [m/s] of the bogie and the single wheelset (frame fixed) on track and on the
     rig, per kinematics (grouped bars; a missing V_c is left out). Right: |V_c(r_r) -
     V_c(track)| [m/s] against r_r [m] (log-log) per kinematics, with a dotted 1/r_r line
-    through each series' last point. Written to ``path``."""
+    through each series' last point. Third (with the benchmark block): the settled amplitude
+    [mm] against V [m/s], the lower branch (sweep, both starts) and the upper branch (the flange
+    cycle followed down), the Hopf speed and the fold. Written to ``path``."""
     import matplotlib.pyplot as plt
 
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11.0, 4.5))
+    bench = record.benchmark
+    panels = 3 if bench is not None else 2
+    fig, axes = plt.subplots(1, panels, figsize=(5.5 * panels, 4.5))
+    ax, bx = axes[0], axes[1]
     groups = [(r.support, r.kinematics) for r in record.bogie]
     single = {(s.support, s.kinematics): s.critical_speed for s in record.single}
     width = 0.38
@@ -59,6 +65,30 @@ def plot_bogie_section(record: BogieSectionRecord, path: str) -> None:
     bx.set_ylabel("|V_c(rig) - V_c(track)| [m/s]")
     bx.set_title("rig -> track as r_r -> infinity")
     bx.legend(fontsize=8)
+    if bench is not None:
+        cx = axes[2]
+        for attr, marker, label in (
+            ("small", "o", "from 0.5 mm"),
+            ("large", "s", "from 1.5 x dead band"),
+        ):
+            speeds = [p.speed for p in bench.sweep]
+            outcomes = [p.small if attr == "small" else p.large for p in bench.sweep]
+            amps = [1e3 * o.amplitude if o is not None and o.hunting else 0.0 for o in outcomes]
+            cx.plot(speeds, amps, marker=marker, linestyle="none", label=label)
+        cx.plot(
+            [q.speed for q in bench.branch], [1e3 * q.amplitude for q in bench.branch],
+            marker="^", color="C3", label="flange cycle followed down",
+        )  # fmt: skip
+        hopf = bench.point("knife-edge").speed
+        if hopf is not None:
+            cx.axvline(hopf, color="k", linestyle="--", label=f"Hopf {hopf:.2f} m/s")
+        if bench.fold.speed is not None:
+            cx.axvline(bench.fold.speed, color="C3", linestyle=":", label="fold")
+        cx.axhline(1e3 * record.clearance, color="0.5", linewidth=0.8, label="flange dead band")
+        cx.set_xlabel("V [m/s]")
+        cx.set_ylabel("settled amplitude, front wheelset [mm]")
+        cx.set_title("benchmark bifurcation (knife edge, track)")
+        cx.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -18,9 +18,16 @@ critical speed by ``brentq`` on the least-damped hunting eigenvalue), through
 - ``roller_radius_limit`` at ``LIMIT_RADII`` (r_r = 0.6 m x 4^k): the rig tends to the track as
   r_r -> infinity, the gap |V_c(r_r) - V_c(track)| shrinking about as 1/r_r (ratio -> 4 per
   step);
-- the benchmark status: the published Hopf point ``HASSARD_HOPF`` beside the computed track V_c
-  (paper kinematics, the benchmark's law), the configuration of the strict xfail in
-  ``tests/wheelset_mj/analysis/test_bogie.py``;
+- the benchmark (``BenchmarkRecord``): the published Hopf point ``HASSARD_HOPF`` beside our
+  track V_c with each kinematics (``BENCHMARK_KINEMATICS``: the benchmark's knife edge, the
+  paper's dicone, the exact contact; ``analysis.stability.benchmark``) and the independent
+  seven-freedom model's (``analysis.stability.cooperrider_reference``), the hunting mode at the
+  Hopf point in the benchmark's absolute freedoms (amplitude and phase relative to the front
+  wheelset's lateral motion), and its bifurcation diagram on track (knife edge): the sweep of
+  both disturbances at ``BENCHMARK_SWEEP`` (the lower branch; 220 and 260 km/h among them)
+  and the flange limit cycle followed down from ``BRANCH_START`` to each of ``BRANCH_SPEEDS``
+  (``analysis.hunting.fold``: the upper branch and its fold, below the Hopf speed: the hard
+  loss of stability);
 - the nonlinear side (``NonlinearCase``): for each of the four ``CREEP_MODEL`` rows, the
   sweep of ``bifurcation --vehicle bogie`` (``hunting.sweep.sweep_cases``: both initial
   disturbances of the front wheelset, 0.5 mm and 1.5 x the flange clearance, its lateral
@@ -52,6 +59,7 @@ from dataclasses import dataclass
 
 from contact_plugin import ParameterError, SupportKind
 from wheelset_mj.analysis.hunting.critical import NonlinearCritical
+from wheelset_mj.analysis.hunting.fold import BranchPoint, Fold, flange_branch, fold_of
 from wheelset_mj.analysis.hunting.parallel import default_jobs
 from wheelset_mj.analysis.hunting.runs import (
     LARGE_DISTURBANCE_FACTOR,
@@ -65,7 +73,13 @@ from wheelset_mj.analysis.hunting.sweep import (
     sweep_cases,
     sweep_specs,
 )
+from wheelset_mj.analysis.stability import cooperrider_reference
 from wheelset_mj.analysis.stability.any_model import critical_speed
+from wheelset_mj.analysis.stability.benchmark import (
+    BENCHMARK_FREEDOMS,
+    BenchmarkPoint,
+    benchmark_point,
+)
 from wheelset_mj.analysis.stability.rig_vs_track import (
     DEFAULT_SPEEDS,
     LINEAR_TIMESTEP,
@@ -90,6 +104,8 @@ __all__ = [
     "NONLINEAR_ROUNDING",
     "OTHER_CREEP_MODEL",
     "SPEEDS",
+    "BENCHMARK_KINEMATICS",
+    "BenchmarkRecord",
     "BogieSectionRecord",
     "NonlinearCase",
     "RadiusLimit",
@@ -121,6 +137,28 @@ NONLINEAR_ROUNDING = 0.5  # the sweep speeds are rounded to multiples of this [m
 NONLINEAR_JOBS = 2  # local processes for the sweeps (at most; fewer if fewer cores)
 NONLINEAR_DURATION = 6.0  # [s] per sweep run (hunting at ~3 Hz: 9 periods settled)
 NONLINEAR_MEASURE = "relative"  # the front wheelset against the frame (the CLI's: absolute)
+BENCHMARK_KINEMATICS = ("knife-edge", "paper", "exact")  # knife-edge: the benchmark's own
+BENCHMARK_SWEEP = (220.0 / 3.6, 64.0, 66.0, 68.0, 70.0, 260.0 / 3.6)  # [m/s], lower branch
+BRANCH_START = 72.0  # [m/s]: on the flange limit cycle (above the Hopf speed)
+BRANCH_SPEEDS = (65.5, 66.5, 67.0, 67.25, 67.5, 68.0, 69.0, 70.0)  # upper branch [m/s]
+BRANCH_HOLD = 30.0  # [s] at each speed of the upper branch
+
+
+@dataclass(frozen=True)
+class BenchmarkRecord:
+    """The Cooperrider benchmark on track: published, ours, independent; mode; bifurcation."""
+
+    published: float  # HASSARD_HOPF [m/s]
+    points: tuple[BenchmarkPoint, ...]  # ours, per BENCHMARK_KINEMATICS
+    independent_speed: float  # the seven-freedom model's Hopf speed [m/s]
+    independent_frequency: float  # [Hz]
+    independent_mode: dict[str, tuple[float, float]]  # freedom -> (|amplitude|, phase [deg])
+    sweep: tuple[SweepPoint, ...]  # the lower branch (knife edge, absolute lateral)
+    branch: tuple[BranchPoint, ...]  # the upper branch, followed down from BRANCH_START
+    fold: Fold
+
+    def point(self, kinematics: str) -> BenchmarkPoint:
+        return next(p for p in self.points if p.kinematics == kinematics)
 
 
 @dataclass(frozen=True)
@@ -223,11 +261,12 @@ class BogieSectionRecord:
     bogie_other: tuple[VehicleRow, ...]  # rig_vs_track, OTHER_CREEP_MODEL
     limits: tuple[RadiusLimit, ...]  # per kinematics
     published_hopf: float  # HASSARD_HOPF [m/s]
-    computed_hopf: float | None  # the bogie's V_c on track, paper kinematics, CREEP_MODEL [m/s]
+    computed_hopf: float | None  # the bogie's V_c on track, knife edge, CREEP_MODEL [m/s]
     nonlinear: tuple[NonlinearCase, ...] = ()  # the rows of ``bogie``, in their order
     clearance: float = math.nan  # the flange clearance delta [m]
     disturbances: tuple[float, float] = (math.nan, math.nan)  # small, large front v0 [m]
     nonlinear_seconds: float = math.nan  # wall time of the sweeps [s]
+    benchmark: BenchmarkRecord | None = None  # the benchmark block (None: not computed)
 
     @property
     def benchmark_error(self) -> float | None:
@@ -354,6 +393,8 @@ def compute(params: Params, progress: Callable[[str], None] | None = None) -> Bo
         say(f"roller radius -> infinity, {kin} kinematics")
         lim = roller_radius_limit(params, bogie, LIMIT_RADII, kin, CREEP_MODEL, SPEEDS)
         limits.append(RadiusLimit(kin, tuple(lim[:-1]), lim[-1]))
+    say("the benchmark: Hopf point per kinematics, mode, bifurcation diagram and fold")
+    bench = compute_benchmark(params, bogie)
     say(f"nonlinear sweeps around each V_c ({len(rows)} cases, both disturbances)")
     nonlinear, seconds = nonlinear_cases(params, bogie, rows)
     rig = params.with_support(SupportKind.ROLLERS)
@@ -371,12 +412,40 @@ def compute(params: Params, progress: Callable[[str], None] | None = None) -> Bo
         bogie_other=tuple(other),
         limits=tuple(limits),
         published_hopf=HASSARD_HOPF,
-        computed_hopf=_row(rows, "track", "paper").critical_speed,
+        computed_hopf=bench.point("knife-edge").speed,
         nonlinear=nonlinear,
         clearance=clearance,
         disturbances=(SMALL_DISTURBANCE, LARGE_DISTURBANCE_FACTOR * clearance),
         nonlinear_seconds=seconds,
+        benchmark=bench,
     )
+
+
+def compute_benchmark(params: Params, bogie: VehicleData) -> BenchmarkRecord:
+    """The benchmark block on track (module docstring)."""
+    track = params.with_support(SupportKind.TRACK)
+    points = tuple(
+        benchmark_point(linear_factory(track, bogie, kin, CREEP_MODEL), bogie, kin)
+        for kin in BENCHMARK_KINEMATICS
+    )
+    speed, frequency, shape = cooperrider_reference.hopf()
+    mode = {
+        name: (float(abs(z)), float(math.degrees(math.atan2(z.imag, z.real))))
+        for name, z in zip(BENCHMARK_FREEDOMS, shape, strict=True)
+    }
+    specs = sweep_specs(
+        track, list(BENCHMARK_SWEEP), CREEP_MODEL, "knife-edge", vehicle=bogie,
+        duration=NONLINEAR_DURATION, dt=LINEAR_TIMESTEP,
+    )  # fmt: skip
+    [(sweep, _)], _ = sweep_cases([specs], max(1, min(NONLINEAR_JOBS, default_jobs())))
+    branch = flange_branch(
+        track, bogie, BRANCH_SPEEDS, "knife-edge", CREEP_MODEL, BRANCH_START, hold=BRANCH_HOLD
+    )
+    return BenchmarkRecord(
+        published=HASSARD_HOPF, points=points, independent_speed=speed,
+        independent_frequency=frequency, independent_mode=mode, sweep=tuple(sweep),
+        branch=branch, fold=fold_of(branch),
+    )  # fmt: skip
 
 
 def _speed(value: float | None) -> str:
@@ -582,9 +651,9 @@ def _hopf_note(rec: BogieSectionRecord) -> str:
         and c.nonlinear.bracket[0] < c.linear_critical <= c.nonlinear.bracket[1]
     ]
     benchmark = (
-        "The Cooperrider benchmark's Hopf point is subcritical (a hard loss of stability: a "
-        "flange limit cycle coexisting with stable centred running below the Hopf speed; "
-        "docs/ERRATA.md section 4 says why this set is not the benchmark's)."
+        "These sweeps start from the front wheelset displaced alone; the flange limit cycle "
+        "below the Hopf speed (the benchmark's hard loss of stability, above) is reached only "
+        "from the cycle itself (docs/ERRATA.md section 4)."
     )
     if not swept:
         return "No case has a linear V_c to sweep around. " + benchmark
@@ -614,6 +683,117 @@ def _hopf_note(rec: BogieSectionRecord) -> str:
     )
 
 
+def _benchmark_table(b: BenchmarkRecord) -> str:
+    lines = [
+        "| source | kinematics | Hopf speed [m/s] | from the published | f [Hz] |",
+        "|---|---|---:|---:|---:|",
+        f"| published (Hassard, medium axle distance) | knife edge | {b.published:.2f} | - | - |",
+    ]
+    for p in b.points:
+        dev = "-" if p.deviation is None else f"{100.0 * p.deviation:+.2f} %"
+        lines.append(
+            f"| ours (MuJoCo bogie, any-model) | {p.kinematics} | {_num(p.speed, '.2f')} | "
+            f"{dev} | {_num(p.frequency, '.3f')} |"
+        )
+    own = 100.0 * (b.independent_speed / b.published - 1.0)
+    lines.append(
+        f"| independent seven-freedom model (numpy) | knife edge | {b.independent_speed:.2f} | "
+        f"{own:+.2f} % | {b.independent_frequency:.3f} |"
+    )
+    return "\n".join(lines)
+
+
+def _benchmark_mode(b: BenchmarkRecord) -> str:
+    ours = b.point("knife-edge").mode
+    lines = [
+        "| freedom | ours: amplitude | ours: phase [deg] | independent: amplitude | "
+        "independent: phase [deg] |",
+        "|---|---:|---:|---:|---:|",
+    ]
+    for name in BENCHMARK_FREEDOMS:
+        a, ph = ours.get(name, (math.nan, math.nan))
+        ia, iph = b.independent_mode[name]
+        unit = " [rad/m]" if name.endswith(("yaw", "roll")) else ""
+        lines.append(f"| {name}{unit} | {a:.3f} | {ph:+.1f} | {ia:.3f} | {iph:+.1f} |")
+    return "\n".join(lines)
+
+
+def _benchmark_bifurcation(b: BenchmarkRecord, clearance: float) -> str:
+    lines = [
+        "| V [m/s] | V [km/h] | lower branch: 0.5 mm start [mm] | lower branch: "
+        f"{1e3 * LARGE_DISTURBANCE_FACTOR * clearance:g} mm start [mm] |",
+        "|---:|---:|---:|---:|",
+    ]
+    for p in b.sweep:
+        lines.append(f"| {p.speed:.2f} | {3.6 * p.speed:.0f} | {_mm(p.small)} | {_mm(p.large)} |")
+    lines += [
+        "",
+        f"| V [m/s] | upper branch from {BRANCH_START:g} m/s: settled amplitude [mm] | on the "
+        "flange cycle |",
+        "|---:|---:|---|",
+    ]
+    for q in b.branch:
+        lines.append(
+            f"| {q.speed:g} | {1e3 * q.amplitude:.2f} | {'yes' if q.on_branch else 'no'} |"
+        )
+    return "\n".join(lines)
+
+
+def _benchmark_text(b: BenchmarkRecord, rec: BogieSectionRecord) -> list[str]:
+    knife = b.point("knife-edge")
+    fold = b.fold
+    hopf = knife.speed
+    if fold.speed is None or fold.bracket is None or hopf is None:
+        loss = "the upper branch was not held at any grid speed"
+    else:
+        hard = fold.speed < hopf
+        loss = (
+            f"the flange cycle, once reached, persists down to the fold in "
+            f"({fold.bracket[0]:g}, {fold.bracket[1]:g}] m/s, "
+            + (
+                f"below the Hopf speed {hopf:.2f} m/s: between them a small disturbance decays "
+                "while the flange cycle is stable, the hard loss of stability"
+                if hard
+                else f"not below the Hopf speed {hopf:.2f} m/s: no hard loss of stability"
+            )
+        )
+    low = [p for p in b.sweep if abs(p.speed - 220.0 / 3.6) < 1e-9]
+    high = [p for p in b.sweep if abs(p.speed - 260.0 / 3.6) < 1e-9]
+    demo = ""
+    if low and high:
+        survives = not any(o is not None and o.hunting for o in (low[0].small, low[0].large))
+        hunts = all(o is not None and o.hunting for o in (high[0].small, high[0].large))
+        takes = "takes over" if hunts else "does NOT take over"
+        demo = (
+            f"At 220 km/h the straight run {'survives' if survives else 'does NOT survive'} "
+            f"both disturbances; at 260 km/h hunting {takes}"
+            f" ({_mm(high[0].large)} mm, the flange dead band being {1e3 * rec.clearance:g} mm), "
+            "as published. "
+        )
+    return [
+        "### The Cooperrider benchmark",
+        "Cooperrider's bogie in Kaas-Petersen's form, with a RECONSTRUCTED parameter set (the "
+        "printed table was not at hand; every value's source and status in "
+        "`models/params/cooperrider_bogie.toml` and `models/vehicles/bogie.toml`, the "
+        "sensitivity of the Hopf point to each uncertain value in docs/ERRATA.md section 4). "
+        "Track, creep law `vermeulen-johnson` with the benchmark's prescribed coefficients "
+        "f = G pi a_e b_e / c (linear at the centred state); `knife-edge` is the benchmark's "
+        "kinematics (conical wheels on knife-edge rails, no gravitational stiffness, no spin), "
+        "`paper` and `exact` the dicone on the crowned rail:",
+        _benchmark_table(b),
+        "The hunting mode at the Hopf point (knife edge), the benchmark's absolute freedoms "
+        "(the wheelsets' relative joints plus the frame's motion at their axles): velocity "
+        "amplitude and phase relative to the front wheelset's lateral motion (phase > 0 leads):",
+        _benchmark_mode(b),
+        "The bifurcation diagram on track (knife edge): the lower branch from the sweep (front "
+        "wheelset displaced; settled amplitude of its absolute lateral displacement, 0: back to "
+        "the centre), and the upper branch, the flange limit cycle reached at "
+        f"{BRANCH_START:g} m/s, slowed to V and held {BRANCH_HOLD:g} s (`analysis.hunting."
+        f"fold`). {demo}Going down, {loss}.",
+        _benchmark_bifurcation(b, rec.clearance),
+    ]
+
+
 def render(rec: BogieSectionRecord, figure_names: dict[str, str]) -> str:
     """The section's markdown (``figure_names[FIGURE]``: the figure's file name, if drawn)."""
     origin = (
@@ -635,6 +815,7 @@ def render(rec: BogieSectionRecord, figure_names: dict[str, str]) -> str:
         status = f"the computed track V_c is missing ({_row(rec.bogie, 'track', 'paper').reason})"
     else:
         verdict = "REPRODUCED" if abs(error) <= BENCHMARK_TOLERANCE else "NOT reproduced"
+        # computed_hopf: the knife-edge Hopf point of the benchmark block
         status = (
             f"{verdict}: computed {rec.computed_hopf:.2f} m/s against the published "
             f"{rec.published_hopf:.2f} m/s ({100.0 * error:+.1f} %, acceptance "
@@ -666,11 +847,12 @@ def render(rec: BogieSectionRecord, figure_names: dict[str, str]) -> str:
         f"{_step(rec.limits)} for a gap of first order in 1/r_r.",
         _limit_table(rec.limits),
         "Benchmark (Cooperrider's bogie as in Kaas-Petersen, Hassard's published Hopf point "
-        f"for the medium axle distance; track, paper kinematics, `{rec.creep_model}`): "
-        f"{status}. The wheel-rail values of Kaas-Petersen's table are not verified "
-        "(`models/params/cooperrider_bogie.toml`, docs/ERRATA.md); a strict xfail in "
-        "`tests/wheelset_mj/analysis/test_bogie.py` holds the gap.",
+        f"for the medium axle distance; track, knife-edge kinematics, `{rec.creep_model}`): "
+        f"{status}. The parameter set is a reconstruction (`models/params/cooperrider_bogie."
+        "toml`, docs/ERRATA.md section 4).",
     ]
+    if rec.benchmark is not None:
+        parts += _benchmark_text(rec.benchmark, rec)
     if rec.nonlinear:
         parts += [
             "Nonlinear: the sweep of `bifurcation --vehicle bogie` (`sweep.sweep_cases`, "
