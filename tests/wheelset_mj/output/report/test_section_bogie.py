@@ -93,16 +93,42 @@ def test_rig_tends_monotonically_to_the_track(record, kinematics):
 
 
 def test_benchmark_status_is_computed(record):
-    """Published constant beside the computed track V_c (paper kinematics, benchmark law);
-    the strict xfail in test_bogie.py holds that they differ by more than 1 %."""
+    """Published constant beside the computed track V_c (the benchmark block's knife-edge Hopf
+    point, the benchmark's law): within 1 % of it (the acceptance; aim 0.3 %)."""
     assert sb.HASSARD_HOPF == 68.66  # Hassard 1999, medium axle distance
-    track = next(r for r in record.bogie if (r.support, r.kinematics) == ("track", "paper"))
-    assert record.computed_hopf == track.critical_speed
+    bench = record.benchmark
+    assert record.computed_hopf == bench.point("knife-edge").speed
     assert record.benchmark_error == pytest.approx(record.computed_hopf / 68.66 - 1.0)
+    assert abs(record.benchmark_error) < 3e-3
     text = sb.render(record, {})
-    verdict = "REPRODUCED:" if abs(record.benchmark_error) <= 0.01 else "NOT reproduced:"
-    assert verdict in text
+    assert "REPRODUCED:" in text
     assert f"computed {record.computed_hopf:.2f} m/s against the published 68.66 m/s" in text
+
+
+def test_benchmark_block_states_ours_the_independent_model_and_the_fold(record):
+    """Every kinematics' Hopf point within 1 % of the published one, the independent model's
+    within 0.5 % of ours (knife edge), the mode in the benchmark's seven freedoms, and the
+    bifurcation diagram: 220 km/h survives, 260 km/h hunts beyond the flange dead band, the
+    upper branch held below the Hopf speed down to a fold (the hard loss of stability)."""
+    b = record.benchmark
+    for p in b.points:
+        assert abs(p.deviation) < 1e-2, p
+    knife = b.point("knife-edge")
+    assert knife.speed == pytest.approx(b.independent_speed, rel=5e-3)
+    assert set(knife.mode) == set(sb.BENCHMARK_FREEDOMS)
+    assert knife.mode["axle1/lateral"] == pytest.approx((1.0, 0.0))
+    low, high = b.sweep[0], b.sweep[-1]
+    assert 3.6 * low.speed == pytest.approx(220.0) and 3.6 * high.speed == pytest.approx(260.0)
+    assert not low.small.hunting and not low.large.hunting
+    assert high.small.hunting and high.large.hunting
+    assert high.large.amplitude > record.clearance
+    assert b.fold.speed is not None and b.fold.speed < knife.speed
+    text = sb.render(record, {})
+    assert "### The Cooperrider benchmark" in text
+    assert f"| {b.independent_speed:.2f} |" in text
+    assert "the hard loss of stability" in text and "as published" in text
+    lo, hi = b.fold.bracket
+    assert f"({lo:g}, {hi:g}] m/s" in text
 
 
 def test_render_and_figure(record, tmp_path):
