@@ -19,6 +19,7 @@ KEYS = {
     "f23",
     "f33",
     "creepage",
+    "creep_coefficients",
     "friction_coefficient",
     "forces",
     "adhesion_fraction",
@@ -85,3 +86,28 @@ def test_tables_to_file(run_cli, out_dir):
     code, _, err = run_cli(["tables", "--out", str(path)])
     assert code == 0, err
     assert path.read_text().count("## Table") == 4
+
+
+@pytest.mark.parametrize("law", ["linear", "vermeulen-johnson", "fastsim"])
+def test_patch_json_says_which_creep_coefficients_are_in_use(run_cli, law):
+    """The Cooperrider set prescribes f = G pi a_e b_e / c per wheel: the linear and
+    Vermeulen-Johnson laws use them (no spin terms; the linear law's forces are -f vx, -f vy),
+    FASTSIM keeps Kalker's and says the prescribed pair is not used; the default set has none."""
+    code, out, _ = run_cli(["patch", "--params", "cooperrider_bogie", "--model", law, "--json"])
+    assert code == 0
+    d = json.loads(out)
+    used = d["creep_coefficients"]
+    if law == "fastsim":
+        assert used["kind"] == "kalker" and "not used by the fastsim law" in used["source"]
+        assert used["f11"] == d["f11"]
+        return
+    assert used["kind"] == "prescribed" and "material.creep_coefficient" in used["source"]
+    assert used["f22"] == pytest.approx(6.563e6 / 0.54219, rel=1e-5)
+    assert used["f11"] == pytest.approx(6.563e6 / 0.60252, rel=1e-5)
+    assert d["forces"]["Mz"] == 0.0
+    if law == "linear":
+        vx, vy = d["creepage"]["longitudinal"], d["creepage"]["lateral"]
+        assert d["forces"]["Tx"] == pytest.approx(-used["f11"] * vx, rel=1e-12)
+        assert d["forces"]["Ty"] == pytest.approx(-used["f22"] * vy, rel=1e-12)
+    code, out, _ = run_cli(["patch", "--model", law, "--json"])
+    assert json.loads(out)["creep_coefficients"]["kind"] == "kalker"
