@@ -676,7 +676,7 @@ def _hopf_note(rec: BogieSectionRecord) -> str:
             f", inside the flange clearance ({1e3 * rec.clearance:g} mm)" if inside else ""
         )
     return (
-        "With this set the Hopf point is supercritical: in no case does a run hunt below the "
+        "In no case does a run of these sweeps hunt below the "
         f"linear V_c from either disturbance (v0 = {small:g} mm and {large:g} mm = "
         f"{LARGE_DISTURBANCE_FACTOR:g} x the flange clearance){cycle}; "
         f"{len(holds)} of {len(swept)} brackets hold the linear V_c. " + benchmark
