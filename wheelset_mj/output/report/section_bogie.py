@@ -45,7 +45,8 @@ critical speed by ``brentq`` on the least-damped hunting eigenvalue), through
 
 The wheelsets use the report's parameter set when it is the bogie's own (``cooperrider_bogie``,
 overrides kept), else the bogie's own set. ``compute`` takes ~10 s on one core for the
-linear part and ~55 s more for the 40 nonlinear runs on ``NONLINEAR_JOBS`` = 2 processes
+linear part, ~2 min for the benchmark block (three linearisations, 12 sweep runs, 8 runs of
+the upper branch) and ~55 s more for the 40 nonlinear runs on ``NONLINEAR_JOBS`` = 2 processes
 (measured with the 2 cores shared with other work: the runs' own wall times sum to ~104 s);
 ``render`` formats the record (its ratios and percentages are quotients of the record's
 numbers) and computes nothing else. SI units; km/h beside m/s.
