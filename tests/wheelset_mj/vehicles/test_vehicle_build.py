@@ -29,6 +29,9 @@ from wheelset_mj.vehicles.data import (
 )
 
 REFERENCE = Path(__file__).parents[2] / "data" / "bogie_side_path_reference.npz"
+# the Cooperrider set and bogie the reference was recorded with (before the benchmark's set)
+BEFORE_PARAMS = Path(__file__).parents[2] / "data" / "cooperrider_bogie_before_benchmark.toml"
+BEFORE_BOGIE = Path(__file__).parents[2] / "data" / "bogie_before_benchmark.toml"
 
 
 @pytest.fixture(scope="module")
@@ -160,16 +163,17 @@ def test_the_single_wheelset_vehicle_is_todays_scene_bit_for_bit(
     ("kinematics", "law"), [("paper", "vermeulen-johnson"), ("exact", "linear")]
 )
 def test_the_bogie_through_the_general_path_equals_the_side_path(
-    cooperrider: Params, support: str, kinematics: str, law: str
+    support: str, kinematics: str, law: str
 ) -> None:
     """World positions of frame and wheelsets and every normal force, 1 s at 50 m/s from a
     3 mm disturbance, against the bogie side path's run recorded before it was folded in
-    (``tests/data/bogie_side_path_reference.npz``: ``simulate_bogie`` of commit bbb8b36)."""
+    (``tests/data/bogie_side_path_reference.npz``: ``simulate_bogie`` of commit bbb8b36), with
+    the Cooperrider set and bogie of that time (``tests/data/*_before_benchmark.toml``)."""
     ref = np.load(REFERENCE)
     key = f"{support}_{kinematics}_{law}"
     sim = Simulation(
-        cooperrider.with_support(support), 50.0, creep_model=law, kinematics=kinematics,
-        dt=2.5e-4, vehicle="bogie",
+        load_params(BEFORE_PARAMS).with_support(support), 50.0, creep_model=law,
+        kinematics=kinematics, dt=2.5e-4, vehicle=load_vehicle(BEFORE_BOGIE),
     )  # fmt: skip
     result = sim.run(1.0, initial_lateral=3e-3, sample_rate=200.0)
     assert np.array_equal(result.time, ref[key + "_time"])
@@ -187,16 +191,18 @@ def test_the_bogie_through_the_general_path_equals_the_side_path(
 
 
 def test_the_car_carries_its_weight_on_every_wheel(cooperrider: Params) -> None:
-    """Statics: each wheel's normal force is one eighth of the car's weight (car body, two
-    frames, four wheelsets) within 0.1 %, and equals the single wheelset's at the same axle
-    load within 1e-6 (the normal force is along the inclined contact normal, 0.07 % below the
-    vertical share in both)."""
+    """Statics: each wheel's normal force, along the contact normal inclined by the cone
+    angle, carries one eighth of the car's weight (car body, two frames, four wheelsets):
+    N cos(gamma0) = share within 1e-4 (the set's prescribed creep coefficients have no spin
+    term, so no lateral creep force shares the load), and equals the single wheelset's at the
+    same axle load within 1e-6."""
     mass = 44388.0 + 2.0 * 2918.9 + 4.0 * 1022.0
     share = mass * cooperrider.load.gravity / 8.0
     car = Simulation(cooperrider, 10.0, vehicle="car").run(0.3)
     normal = car.wheels["normal_force"][-1]
     assert normal.shape == (8,)
-    assert np.max(np.abs(normal / share - 1.0)) < 1e-3
+    vertical = normal * math.cos(cooperrider.wheelset.cone_angle)
+    assert np.max(np.abs(vertical / share - 1.0)) < 1e-4
     load = dataclasses.replace(
         cooperrider.load, extra_axle_load=(44388.0 / 4.0 + 2918.9 / 2.0) * 9.81
     )
