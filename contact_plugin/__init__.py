@@ -35,6 +35,7 @@ if TYPE_CHECKING:
     from contact_plugin.component.forces import ContactSetup as ContactSetup
     from contact_plugin.component.forces import WheelOut as WheelOut
     from contact_plugin.component.forces import build_contact_setup as build_contact_setup
+    from contact_plugin.component.forces import creep_law_ref as creep_law_ref
     from contact_plugin.component.forces import flange_force as flange_force
     from contact_plugin.component.forces import flange_force_nb as flange_force_nb
     from contact_plugin.component.forces import wheel_forces_law_nb as wheel_forces_law_nb
@@ -208,6 +209,7 @@ _FACE: dict[str, tuple[str, str]] = {
     "build_contact_setup": ("contact_plugin.component.forces", "build_contact_setup"),
     "with_law": ("contact_plugin.component.forces", "with_law"),
     "ContactParam": ("contact_plugin.component.forces", "ContactParam"),
+    "creep_law_ref": ("contact_plugin.component.forces", "creep_law_ref"),
     "N_CONTACT": ("contact_plugin.component.forces", "N_CONTACT"),
     "WheelOut": ("contact_plugin.component.forces", "WheelOut"),
     "N_WHEEL_OUTPUTS": ("contact_plugin.component.forces", "N_WHEEL_OUTPUTS"),
@@ -294,6 +296,7 @@ __all__ = [
     "ContactInputError",
     "ContactOut",
     "ContactParam",
+    "creep_law_ref",
     "ContactParamSet",
     "ContactParams",
     "ContactSetup",
