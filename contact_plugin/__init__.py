@@ -10,7 +10,7 @@ any MuJoCo model. What a user imports, from this package alone:
 - ``install()``: a context manager making the native kernel MuJoCo's passive callback, chained
   after a passive callback of the user's own if one is set, the previous one restored on exit
   (``install_native()`` sets it for good);
-- ``pair_records(data)`` (``WheelOut`` columns, ``WHEEL_OUTPUT_NAMES``), ``pair_contact_records``
+- ``pair_records(model, data)`` (``WheelOut`` columns, ``WHEEL_OUTPUT_NAMES``), ``pair_contact_records``
   (profile pairs, ``ContactOut`` columns), ``drive_torques(data)``;
 - ``reference_passive(model, data)``: the plain-Python reference of the kernel (MuJoCo's own
   kinematics and ``mj_applyFT``), for checks; ``check_block(model)``: the one-line refusal of a

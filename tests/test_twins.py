@@ -347,7 +347,7 @@ def test_apply_ft_kernel_equals_mujocos_mj_applyft():
     frame.add_geom(size=[0.1, 0.0, 0.0], contype=0, conaffinity=0, mass=100.0)
     for axis in ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]):
         frame.add_joint(type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)
-    add_wheelset(spec, "frame", reference_params(), speed=30.0)
+    add_wheelset(spec, "frame", reference_params(), speed=30.0, vertical_suspension=(1.0e6, 0.0))
     model = spec.compile()
     data = mujoco.MjData(model)
     rng = np.random.default_rng(7)

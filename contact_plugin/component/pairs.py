@@ -544,10 +544,30 @@ def _checked_count(block: np.ndarray, slot: BlockHeader, count: int | None, what
     return int(count)
 
 
-def pair_records(data: mujoco.MjData, n_pairs: int | None = None) -> np.ndarray:
+def pair_records(
+    first: mujoco.MjModel | mujoco.MjData,
+    second: mujoco.MjData | int | None = None,
+    n_pairs: int | None = None,
+) -> np.ndarray:
     """(n_pairs, N_WHEEL_OUTPUTS) live view of each pair's last contact record in ``data``
-    (``forces.WheelOut`` columns; every declared pair with ``n_pairs=None``)."""
-    block = pair_block(data.model)
+    (``forces.WheelOut`` columns), every declared pair: ``pair_records(model, data)``.
+
+    The older form ``pair_records(data, n_pairs)`` (the count checked against the declared
+    one; ``n_pairs=None``: every pair) is still accepted."""
+    if isinstance(first, mujoco.MjModel):
+        if not isinstance(second, mujoco.MjData):
+            raise ContactInputError(
+                "pair_records(model, data): the second argument must be the model's MjData, "
+                f"got {type(second).__name__}"
+            )
+        block, data = pair_block(first), second
+    else:
+        if isinstance(second, mujoco.MjData):
+            raise ContactInputError(
+                "pair_records: pass (model, data) or (data, n_pairs), not (data, data)"
+            )
+        block, data = pair_block(first.model), first
+        n_pairs = second if second is not None else n_pairs
     n = _checked_count(block, BlockHeader.N_PAIRS, n_pairs, "n_pairs")
     ud = _region(block, data)[: n * USERDATA_PER_PAIR].reshape(n, USERDATA_PER_PAIR)
     return ud[:, RECORD_START:]

@@ -48,6 +48,42 @@ POSE_SERIES = (
 )
 
 
+SERIES_UNITS: dict[str, str] = {
+    "time": "s",
+    "longitudinal": "m",
+    "lateral": "m",
+    "vertical": "m",
+    "roll": "rad",
+    "pitch": "rad",
+    "yaw": "rad",
+    "spin_rate": "rad/s",
+    "normal_force": "N",
+    "creep_force_x": "N",
+    "creep_force_y": "N",
+    "spin_moment": "N m",
+    "creepage_x": "-",
+    "creepage_y": "-",
+    "spin_creepage": "1/m",
+    "contact_x": "m",
+    "contact_y": "m",
+    "contact_z": "m",
+    "adhesion_fraction": "-",
+}
+"""The unit of every series of ``Result`` (SI; "-" dimensionless), by series name."""
+
+
+def column_unit(column: str) -> str:
+    """The unit of a column of ``Result.columns`` (``lateral``, ``normal_force_right``,
+    ``axle1/yaw``, ``creepage_x_axle1/left``, ``axle1/spin_rate``)."""
+    tail = column.rsplit("/", 1)[-1]  # "<body>/<channel>", "<wheelset>/spin_rate"
+    if tail in SERIES_UNITS:
+        return SERIES_UNITS[tail]
+    for series in sorted(SERIES_UNITS, key=len, reverse=True):  # "<series>_<wheel label>"
+        if column.startswith(series + "_"):
+            return SERIES_UNITS[series]
+    raise KeyError(f"no unit known for column {column!r}")
+
+
 @dataclass
 class Result:
     """Time series of one run (numpy arrays, SI units; per-wheel arrays are (n, 2), column 0 the
@@ -117,6 +153,32 @@ class Result:
             for k, label in enumerate(self.wheel_labels):
                 cols[f"{name}_{label}"] = values[:, k]
         return cols
+
+    def units(self) -> dict[str, str]:
+        """The unit of every column of ``columns`` (SI; "-" dimensionless)."""
+        return {name: column_unit(name) for name in self.columns()}
+
+    def to_dataframe(self) -> Any:
+        """Every column of ``columns`` in a ``pandas.DataFrame`` (SI units; the unit of each
+        column in ``df.attrs["units"]``, the run's status and settings in ``df.attrs``). Needs
+        pandas: ``pip install "wheelset-mj[dataframe]"``."""
+        try:
+            import pandas as pd
+        except ImportError:
+            from wheelset_mj.errors import ScenarioError
+
+            raise ScenarioError(
+                'Result.to_dataframe needs pandas: pip install "wheelset-mj[dataframe]" '
+                "(or pandas); Result.columns() gives the same columns as numpy arrays"
+            ) from None
+        df = pd.DataFrame(self.columns())
+        df.attrs["units"] = self.units()
+        df.attrs.update(
+            status=self.status.value, message=self.message, dt=self.dt, speed=self.speed,
+            support=self.support, creep_model=self.creep_model, kinematics=self.kinematics,
+            vehicle=self.vehicle,
+        )  # fmt: skip
+        return df
 
     def to_csv(self, path: str | Path) -> Path:
         """Write every column (SI units, see ``Result``) with a header row; returns the path."""

@@ -63,6 +63,7 @@ from contact_plugin import (
     PolachParameters,
     ProfileContactSetup,
     UserLaw,
+    WheelOut,
     build_contact_setup,
     constrained_pose,
     declare_pairs,
@@ -160,13 +161,13 @@ def _one_at_a_time(what: str) -> Callable[[Callable[..., _T]], Callable[..., _T]
 class Simulation:
     """A wheelset on ``params.support.kind`` at speed ``speed`` [m/s].
 
-    ``creep_model``: "linear" (Kalker), "fastsim", "fastrip" (FaStrip,
+    ``creep_model``: "linear" (Kalker, the default), "fastsim", "fastrip" (FaStrip,
     ``contact_plugin.mechanics.fastrip``), "saturated", "vermeulen-johnson", "polach"
     (with the parameter set ``polach``, default Polach's dry set; its mu0 is the material's
     friction coefficient) or "table" (the shipped exact-solver table,
     ``models/tables/creep_table.npz``); ``creep_law``: a user-supplied law (a numba cfunc of
-    ``contact_plugin.component.user_law.USER_LAW_SIGNATURE``) in place of ``creep_model``,
-    which then only names the run; ``kinematics``: "exact"
+    ``contact_plugin.component.user_law.USER_LAW_SIGNATURE``) in place of ``creep_model``
+    (the two together are refused); ``kinematics``: "exact"
     (exact contact search and creepages) or "paper" (the paper's closed forms); ``dt``: the
     time step [s], default a safe fraction of the stable limit, refused above that limit;
     ``flange``: flange contact on or off; ``fastsim_grid``: FASTSIM's and FaStrip's elements (x, y);
@@ -198,7 +199,7 @@ class Simulation:
         self,
         params: Params,
         speed: float,
-        creep_model: str | CreepModel = "linear",
+        creep_model: str | CreepModel | None = None,
         kinematics: str | GeometryModel = "exact",
         dt: float | None = None,
         flange: bool = True,
@@ -229,7 +230,15 @@ class Simulation:
                 params, profiles, compiled, frame_speed, axle_motor, vehicle_mass, creep_law
             )
         mass = check_vehicle_mass(vehicle_mass, params)  # longitudinal dynamics, or None
-        self.creep_model = parse_choice(CreepModel, creep_model, "creep_model", ScenarioError)
+        if creep_model is not None and creep_law is not None:
+            raise ScenarioError(
+                "creep_model and creep_law were both given: a run has one creep law; pass "
+                "creep_law alone (a user law) or creep_model alone (a built-in law)"
+            )
+        self.creep_model = parse_choice(
+            CreepModel, "linear" if creep_model is None else creep_model, "creep_model",
+            ScenarioError,
+        )  # fmt: skip
         law = _user_law(creep_law)
         self.kinematics = parse_choice(GeometryModel, kinematics, "kinematics", ScenarioError)
         # real profiles ([profiles]): profile pairs, no flange spring (sim.profile_contact)
@@ -569,11 +578,14 @@ class Simulation:
                         self._set_speed(speed_profile(float(d.time)))
                         speeds[index] = self.current_speed
                     t_start = float(d.time)
+                    before = None if self.setup.user_law is None else self.state
                     self._advance(stride)
                     steps += stride
                     warned = check_warnings(d, counts, t_start)
                     if warned is not None:  # MuJoCo reset the state: keep nothing of it
                         status, message = RunStatus.DIVERGED, warned
+                        if before is not None:
+                            message = self._blame_user_law(before, stride) or message
                         break
                     self._evaluate()
                     if impulses is not None and speeds is not None and self.vehicle is not None:
@@ -721,31 +733,73 @@ class Simulation:
         if not (isinstance(n, int) and n >= 1):
             raise ScenarioError(f"step: n must be an integer >= 1, got {n!r}")
         counts, t_start = warning_counts(self.data), float(self.data.time)
+        before = None if self.setup.user_law is None else self.state
         with self._contact_active():
             self._advance(n)
             warned = check_warnings(self.data, counts, t_start)
             if warned is not None:
+                if before is not None:
+                    warned = self._blame_user_law(before, n) or warned
                 raise NumericalError(f"step: {warned}")
             self._evaluate()
 
     @property
     def state(self) -> np.ndarray:
-        """The full physics state (MuJoCo's ``mjSTATE_PHYSICS``: time, qpos, qvel, act)."""
-        spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+        """The whole integration state, a copy (MuJoCo's ``mjSTATE_INTEGRATION``: time, qpos,
+        qvel, act, the solver's warm start, controls, applied forces, mocap poses and the
+        userdata, which holds the contact's warm starts and records). Writing back a state
+        read here and stepping repeats the same steps bit for bit. Not in it: a speed changed
+        during a run (``current_speed``) and a driven rig's set points (model data)."""
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
         out = np.empty(mujoco.mj_stateSize(self.model, spec))
         mujoco.mj_getState(self.model, self.data, out, spec)
         return out
 
     @state.setter
     def state(self, value: np.ndarray) -> None:
-        spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+        spec = mujoco.mjtState.mjSTATE_INTEGRATION
         size = mujoco.mj_stateSize(self.model, spec)
         arr = np.asarray(value, dtype=float)
         if arr.shape != (size,):
-            raise ScenarioError(f"state must have shape ({size},), got {arr.shape}")
+            raise ScenarioError(
+                f"state must have shape ({size},) (Simulation.state: mjSTATE_INTEGRATION), "
+                f"got {arr.shape}"
+            )
         mujoco.mj_setState(self.model, self.data, arr, spec)
+        stored = self.data.userdata.copy()
         with self._contact_active():
             self._evaluate()
+        # the evaluation re-ran the contact search from the stored warm start: put back the
+        # stored one (and the records of the same state) for a bit-exact replay
+        self.data.userdata[:] = stored
+
+    def _blame_user_law(self, before: np.ndarray, n: int) -> str | None:
+        """After a divergence in ``n`` steps from state ``before`` with a user creep law: replay
+        them one at a time and, if the law returned a non-finite Tx, Ty or Mz on the way, the
+        message naming it and its inputs (None: the law was not the cause; an ``rk4`` substep
+        is not looked into). Run with the contact active."""
+        law = self.setup.user_law
+        assert law is not None
+        self.state = before
+        labels = ("right", "left") if self.fleet is None else self.fleet.labels
+        forces = (("Tx", WheelOut.TX), ("Ty", WheelOut.TY), ("Mz", WheelOut.MZ))
+        for _ in range(n):
+            mujoco.mj_forward(self.model, self.data)
+            records = self.wheel_records
+            for k, row in enumerate(records):
+                for name, col in forces:
+                    if math.isfinite(row[col]) or not math.isfinite(row[WheelOut.N]):
+                        continue
+                    return (
+                        f"the user creep law '{law.name}' returned a non-finite force "
+                        f"({name} = {row[col]}) at t = {self.data.time:.6g} s on wheel "
+                        f"{labels[k]}, for vx = {row[WheelOut.VX]:.4g}, vy = "
+                        f"{row[WheelOut.VY]:.4g}, spin = {row[WheelOut.SPIN]:.4g} 1/m, N = "
+                        f"{row[WheelOut.N]:.4g} N; a creep law must return finite Tx, Ty and "
+                        "Mz for every input (the run diverged from it)"
+                    )
+            mujoco.mj_step(self.model, self.data)
+        return None
 
     def _record(self, index: int) -> None:
         d = self.data

@@ -288,7 +288,7 @@ def test_user_law_equal_to_kalker_is_bit_identical_to_the_builtin_linear_law():
     params = load_params().with_support("rollers")
     runs = []
     for creep_law in (None, kalker_as_user_law):
-        sim = Simulation(params, speed=30.0, creep_model="linear", dt=5e-4, creep_law=creep_law)
+        sim = Simulation(params, speed=30.0, dt=5e-4, creep_law=creep_law)
         sim.reset(initial_lateral=2e-3, initial_yaw=1e-3)
         sim.step(400)
         runs.append((sim.data.qpos.copy(), np.array(pair_records(sim.data, 2))))
@@ -340,7 +340,7 @@ def test_user_law_errors_name_the_fix():
     with pytest.raises(ContactInputError, match="USER_LAW_SIGNATURE"):
         user_law(other)
     with pytest.raises(ScenarioError, match="not a numba cfunc"):
-        Simulation(load_params(), speed=30.0, creep_model="linear", creep_law=plain)
+        Simulation(load_params(), speed=30.0, creep_law=plain)
 
 
 # ---- the native kernel: allocation-free, cached ------------------------------------------------
@@ -445,7 +445,7 @@ def test_profile_pairs_run_the_law_of_the_simulation(law):
 
 
 def test_a_user_law_run_is_named_after_it():
-    sim = Simulation(load_params(), speed=30.0, creep_model="linear", creep_law=stiff_user_law)
+    sim = Simulation(load_params(), speed=30.0, creep_law=stiff_user_law)
     assert sim.law_name == "user:stiff_user_law"
     assert sim.run(0.01).creep_model == "user:stiff_user_law"
 
