@@ -23,12 +23,21 @@ y = -a0, wheel 1 the left at y = +a0; ``Wheel``):
   (wheel - support) / V of the contact frame (``WheelOut.TX``, ``TY``, ``VX``, ``VY``); >= 0
   for a dissipative creep law. The spin moment's share (Mz phi_s) is not included.
 
+Assessment quantities (EN 14363:2016, 7.5, the same as UIC 518): Y/Q and sum Y are judged as
+sliding means over ``SLIDING_MEAN_LENGTH`` = 2 m of running (``sliding_mean``: the mean of the
+samples in [s, s + 2 m) for every sample s from which a whole window fits), not as
+instantaneous values; the summary gives the maxima of both, under names that say which
+(``y_over_q_max`` and ``sum_y_max`` the 2 m means, ``*_instantaneous_max`` the samples).
+
 Limits:
 
 - Nadal (1908), the flange-climbing limit of a single wheel, e.g. Iwnicki (ed.), *Handbook of
   Railway Vehicle Dynamics*, CRC 2006, ch. 8: (Y/Q)_lim = (tan beta - mu) / (1 + mu tan beta),
-  beta the flange angle, mu the wheel-rail friction coefficient. The dicone has no flange
-  angle; the summary uses ``NADAL_FLANGE_ANGLE`` = 70 deg (a typical worn-in flange).
+  beta the flange angle, mu the wheel-rail friction coefficient. The summary gives it only
+  where there is a flange angle: a profile parameter set's wheel (``flange_angle_of``: the
+  steepest slope of the flange face, 70.0 deg for the shipped S1002, the standard's 70 deg) or
+  one passed by the caller; the dicone has none (``nadal_limit`` None, ``nadal_reason`` says
+  why).
 - Prud'homme (1970), the track-shifting limit for sum Y, as adopted in UIC 518 and EN 14363:
   (sum Y)_lim = 10 kN + P / 3, P the static axle load in kN (here m g + extra_axle_load).
 - EN 14363:2016 (running stability, normal measuring method; the same as UIC 518): sum Y
@@ -66,7 +75,8 @@ from contact_plugin import N_CONTACT, ContactParam, WheelOut, flange_force
 from wheelset_mj.config.params import Params
 from wheelset_mj.errors import ParameterError, ScenarioError
 
-NADAL_FLANGE_ANGLE = math.radians(70.0)  # beta [rad] for the summary (the dicone has none)
+NADAL_FLANGE_ANGLE = math.radians(70.0)  # beta [rad] of the S1002 flange (EN 13715), for reference
+SLIDING_MEAN_LENGTH = 2.0  # [m of running] of the Y/Q and sum Y sliding means (EN 14363 7.5)
 PRUDHOMME_CONSTANT = 10e3  # [N]
 EN14363_WINDOW = 100.0  # sliding window [m of running]
 EN14363_STEP = 10.0  # window step [m]
@@ -259,6 +269,25 @@ def sliding_rms(
     return starts, rms
 
 
+def sliding_mean(signal: np.ndarray, distance: np.ndarray, length: float) -> np.ndarray:
+    """Means of ``signal`` (n,) over [s_i, s_i + ``length``) of ``distance`` (n,) [m,
+    increasing, uniform], one for every sample i from which a whole window fits in the run
+    (each sample stands for the interval up to the next, as in ``sliding_rms``); empty when
+    the run is shorter than one window. A window holding a NaN (a lifted wheel's Y/Q) is NaN."""
+    x = np.asarray(signal, dtype=np.float64)
+    s = np.asarray(distance, dtype=np.float64) - float(distance[0])
+    if s.size < 2:
+        return np.array([])
+    covered = s[-1] + s[-1] / (s.size - 1)
+    tol = 1e-9 * max(1.0, covered)
+    ends = np.searchsorted(s, s + length - tol)  # samples in [s_i, s_i + length)
+    fits = s + length <= covered + tol
+    cum = np.concatenate([[0.0], np.cumsum(x)])
+    starts = np.flatnonzero(fits)
+    counts = ends[starts] - starts
+    return (cum[ends[starts]] - cum[starts]) / np.maximum(counts, 1)
+
+
 def en14363_criterion(
     time: np.ndarray,
     sum_y: np.ndarray,
@@ -293,13 +322,36 @@ def _max_abs(values: np.ndarray) -> float:
     return float(np.max(np.abs(finite))) if finite.size else math.nan
 
 
+def flange_angle_of(params: Params) -> float | None:
+    """The flange angle beta [rad] of ``params``'s wheel: the steepest slope of the flange face
+    of its wheel profile (``[profiles]``; points read by ``contact_plugin.read_profile``, the
+    flange on the -y side where the radius grows towards it), or None for the dicone, which
+    has no flange."""
+    if params.profiles is None:
+        return None
+    from contact_plugin import read_profile
+    from wheelset_mj.analysis.profile_geometry import resolve_profile
+
+    wheel = read_profile(resolve_profile(params.profiles.wheel_profile))
+    slope = -np.diff(wheel.z) / np.diff(wheel.y)  # d(radius)/d(-y): up the flange face
+    face = slope[0.5 * (wheel.y[1:] + wheel.y[:-1]) < 0.0]
+    return float(math.atan(face.max())) if face.size and face.max() > 0.0 else None
+
+
+def _window_max(values: np.ndarray) -> float | None:
+    finite = values[np.isfinite(values)]
+    return float(np.max(np.abs(finite))) if finite.size else None
+
+
 def indices_summary(
     idx: WheelIndices,
     params: Params,
-    flange_angle: float = NADAL_FLANGE_ANGLE,
+    flange_angle: float | None = None,
 ) -> dict[str, Any]:
     """The JSON summary (keys of ``summary_indices``) from per-sample indices.
 
+    ``flange_angle`` beta [rad] for Nadal's limit; default the wheel profile's
+    (``flange_angle_of``; None for the dicone: no Nadal limit, ``nadal_reason`` says why).
     The EN 14363 band's centre f0 is the hunting frequency: the spectral peak of the lateral
     displacement v (``wheelset_mj.analysis.signals.dominant_frequency``), not of sum Y, whose
     flange impacts put its peak on a harmonic.
@@ -307,21 +359,51 @@ def indices_summary(
     from wheelset_mj.analysis.signals import dominant_frequency
 
     axle_load = params.axle_load
+    distance = idx.speed * (idx.time - idx.time[0]) if idx.time.size else idx.time
+    covered = (
+        float(distance[-1]) * idx.time.size / max(idx.time.size - 1, 1) if idx.time.size else 0.0
+    )
     criterion: StabilityCriterion | None = None
-    if idx.time.size >= 8 and idx.speed * (idx.time[-1] - idx.time[0]) >= EN14363_WINDOW:
+    en_reason: str | None = None
+    if idx.time.size >= 8 and covered >= EN14363_WINDOW:
         f0 = dominant_frequency(idx.time, idx.lateral)
         criterion = en14363_criterion(idx.time, idx.sum_y, idx.speed, axle_load, f0)
+    else:
+        en_reason = (
+            f"the run covers {covered:.4g} m ({idx.time.size} samples), less than one "
+            f"{EN14363_WINDOW:g} m window of the EN 14363 stability criterion (7.6); run at "
+            f"least {EN14363_WINDOW / idx.speed:.4g} s at {idx.speed:g} m/s"
+        )
+    means_q = [sliding_mean(idx.y_over_q[:, j], distance, SLIDING_MEAN_LENGTH) for j in Wheel]
+    means_sum = sliding_mean(idx.sum_y, distance, SLIDING_MEAN_LENGTH)
+    mean_reason = None
+    if means_sum.size == 0:
+        mean_reason = (
+            f"the run covers {covered:.4g} m, less than the {SLIDING_MEAN_LENGTH:g} m of the "
+            "Y/Q and sum Y sliding means (EN 14363 7.5)"
+        )
+    beta = flange_angle if flange_angle is not None else flange_angle_of(params)
+    mu = params.material.friction_coefficient
     return {
-        "y_over_q_max": [_max_abs(idx.y_over_q[:, j]) for j in Wheel],
-        "sum_y_max": _max_abs(idx.sum_y),
-        "nadal_limit": nadal_limit(flange_angle, params.material.friction_coefficient),
-        "nadal_flange_angle_deg": math.degrees(flange_angle),
+        "sliding_mean_length": SLIDING_MEAN_LENGTH,
+        "y_over_q_max": [_window_max(m) for m in means_q],
+        "sum_y_max": _window_max(means_sum),
+        "sliding_mean_reason": mean_reason,
+        "y_over_q_instantaneous_max": [_max_abs(idx.y_over_q[:, j]) for j in Wheel],
+        "sum_y_instantaneous_max": _max_abs(idx.sum_y),
+        "nadal_limit": None if beta is None else nadal_limit(beta, mu),
+        "nadal_flange_angle_deg": None if beta is None else math.degrees(beta),
+        "nadal_reason": None
+        if beta is not None
+        else "the dicone wheel has no flange angle (its flange is a lateral spring); Nadal's "
+        "limit needs one: a [profiles] parameter set, or flange_angle",
         "prudhomme_limit": prudhomme_limit(axle_load),
         "en14363_sum_y_rms_max": None if criterion is None else criterion.rms_max,
         "en14363_limit": en14363_limit(axle_load),
         "en14363_pass": None if criterion is None else criterion.passed,
         "en14363_margin": None if criterion is None else criterion.margin,
         "en14363_frequency": None if criterion is None else criterion.frequency,
+        "en14363_reason": en_reason,
         "t_gamma_mean": [float(np.mean(idx.t_gamma[:, j])) for j in Wheel],
     }
 
@@ -333,10 +415,14 @@ def summary_indices(
     flange: bool = True,
 ) -> dict[str, Any]:
     """The railway indices of a run for ``simulate --json``: ``y_over_q_max`` [right, left]
-    (max |Y/Q|), ``sum_y_max`` [N] (max |sum Y|), ``nadal_limit`` [-] (at
-    ``NADAL_FLANGE_ANGLE``), ``prudhomme_limit`` [N], ``en14363_sum_y_rms_max`` [N],
-    ``en14363_limit`` [N], ``en14363_pass`` (None when the run covers less than 100 m),
-    ``en14363_margin`` [N], ``t_gamma_mean`` [right, left] [N].
+    [-] and ``sum_y_max`` [N], the largest |2 m sliding mean| (None with
+    ``sliding_mean_reason`` for a run shorter than 2 m); ``y_over_q_instantaneous_max``,
+    ``sum_y_instantaneous_max``: the largest |sample|; ``nadal_limit`` [-] where there is a
+    flange angle (else None and ``nadal_reason``), ``nadal_flange_angle_deg``;
+    ``prudhomme_limit`` [N]; ``en14363_sum_y_rms_max`` [N], ``en14363_limit`` [N],
+    ``en14363_pass``, ``en14363_margin`` [N], ``en14363_frequency`` [Hz] (None, with
+    ``en14363_reason``, when the run covers less than 100 m); ``t_gamma_mean`` [right, left]
+    [N].
 
     ``result``: a ``Result`` (time, lateral, speed). ``record``: the per-wheel contact record
     (``sim.samples.wheels[:n]``); without it the Result's ``wheels`` must hold ``force_x``,
@@ -392,16 +478,19 @@ def wheelset_indices(
 
 __all__ = [
     "NADAL_FLANGE_ANGLE",
+    "SLIDING_MEAN_LENGTH",
     "StabilityCriterion",
     "Wheel",
     "WheelIndices",
     "band_pass",
     "en14363_criterion",
     "en14363_limit",
+    "flange_angle_of",
     "indices_from_record",
     "indices_summary",
     "nadal_limit",
     "prudhomme_limit",
+    "sliding_mean",
     "sliding_rms",
     "summary_indices",
     "wheelset_indices",

@@ -154,7 +154,14 @@ def test_flanging_run_y_over_q_and_sum_y_by_hand() -> None:
     )
     np.testing.assert_allclose(idx.t_gamma, tg, rtol=1e-12)
     summary = summary_indices(result, params, record=record)
-    assert summary["y_over_q_max"][1] == pytest.approx(np.nanmax(np.abs(idx.y_over_q[:, 1])))
-    assert summary["sum_y_max"] == pytest.approx(np.max(np.abs(idx.sum_y)))
+    assert summary["y_over_q_instantaneous_max"][1] == pytest.approx(
+        np.nanmax(np.abs(idx.y_over_q[:, 1]))
+    )
+    assert summary["sum_y_instantaneous_max"] == pytest.approx(np.max(np.abs(idx.sum_y)))
+    # the 2 m sliding means: [s, s + 2 m) holds ceil(2 m / (V dt_sample)) = 23 samples here
+    per_window = math.ceil(2.0 / (result.speed * (result.time[1] - result.time[0])) - 1e-9)
+    windows = [idx.sum_y[i : i + per_window].mean() for i in range(idx.sum_y.size - per_window + 1)]
+    assert summary["sum_y_max"] == pytest.approx(np.max(np.abs(windows)), rel=1e-9)
+    assert summary["sum_y_max"] <= summary["sum_y_instantaneous_max"]
     assert summary["en14363_pass"] is None  # 9 m of running: shorter than one 100 m window
     assert summary["prudhomme_limit"] == pytest.approx(10e3 + params.axle_load / 3.0)

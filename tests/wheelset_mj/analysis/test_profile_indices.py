@@ -27,7 +27,7 @@ def test_statics_q_is_half_the_axle_load_and_sum_y_zero(s1002, support):
     q = record[n // 2 :, :, WheelOut.FX + 2]
     assert np.max(np.abs(q / (params.axle_load / 2) - 1.0)) < 0.005
     out = summary_indices(result, params, record=record, flange=False)
-    assert out["sum_y_max"] < 1e-6 * params.axle_load
+    assert out["sum_y_instantaneous_max"] < 1e-6 * params.axle_load
 
 
 def test_flanging_sum_y_equals_the_wheel_records_by_hand(s1002):
@@ -39,11 +39,14 @@ def test_flanging_sum_y_equals_the_wheel_records_by_hand(s1002):
     out = summary_indices(result, params, record=record, flange=False)
     fy = record[:, :, WheelOut.FX + 1]
     q = record[:, :, WheelOut.FX + 2]
-    assert out["sum_y_max"] == pytest.approx(np.max(np.abs(fy.sum(axis=1))), rel=1e-9)
+    assert out["sum_y_instantaneous_max"] == pytest.approx(np.max(np.abs(fy.sum(axis=1))), rel=1e-9)
     loaded = q > 0.0  # Y/Q of a lifted wheel is not defined
     y_over_q = np.where(loaded, np.abs(fy) / np.where(loaded, q, 1.0), 0.0)
-    assert out["y_over_q_max"] == pytest.approx(list(np.max(y_over_q, axis=0)), rel=1e-9)
-    assert max(out["y_over_q_max"]) > 0.1  # the flange is reached: not a centred run
+    assert out["y_over_q_instantaneous_max"] == pytest.approx(
+        list(np.max(y_over_q, axis=0)), rel=1e-9
+    )
+    assert max(out["y_over_q_instantaneous_max"]) > 0.1  # the flange is reached
+    assert out["nadal_flange_angle_deg"] == pytest.approx(70.0, abs=0.01)  # S1002: 70 deg
 
 
 def test_simulate_json_carries_the_indices_for_profile_sets(run_cli):

@@ -125,7 +125,8 @@ def section_hunting(rec: HuntingRecord, figure: str) -> str:
             f"{'-' if run.recording is None else run.recording.name} |"
         )
     index_lines = [
-        "| run | Y/Q max right / left | sum Y max [kN] | Prud'homme limit [kN] | "
+        "| run | Y/Q max (2 m mean) right / left | sum Y max (2 m mean) [kN] | "
+        "Prud'homme limit [kN] | "
         "EN 14363 sum Y rms max [kN] | EN 14363 limit [kN] | EN 14363 | T-gamma mean right / "
         "left [N] |",
         "|---|---:|---:|---:|---:|---:|---|---:|",
@@ -150,10 +151,12 @@ def section_hunting(rec: HuntingRecord, figure: str) -> str:
         + f"\n\n![hunting]({figure})\n\n"
         "Railway indices of the same runs (`wheelset_mj.analysis.indices`): Y and Q are the "
         "lateral and vertical forces of the support on each wheel in the track frame, the "
-        "dicone's flange spring attributed to the flanging wheel; sum Y per axle; the EN 14363 "
+        "dicone's flange spring attributed to the flanging wheel; sum Y per axle; Y/Q and sum "
+        "Y as their 2 m sliding means (EN 14363 7.5); the EN 14363 "
         "criterion is the sliding rms of sum Y band-pass filtered about the hunting frequency "
         "over 100 m of running, against half the Prud'homme limit (no result when the run "
-        f"covers less than 100 m). Nadal limit (flange angle 70 deg): {_fmt(nadal)}.\n\n"
+        "covers less than 100 m). Nadal limit: "
+        f"{_fmt(nadal) if nadal is not None else 'none (the dicone has no flange angle)'}.\n\n"
         + "\n".join(index_lines)
     )
 
