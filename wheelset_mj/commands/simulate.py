@@ -227,6 +227,26 @@ def summary(result: Any, paths: dict[str, str]) -> dict[str, Any]:
     }
 
 
+def versioned(payload: dict[str, Any], result: Any, params: Any) -> dict[str, Any]:
+    """``payload`` under its schema name (``wheelset_mj.output.json_schema``), with the unit of
+    every key, the parameter set's name and content hash, and the ``wheels`` block (per wheel
+    label its mean normal force [N])."""
+    from wheelset_mj.output.json_schema import SIMULATE_SCHEMA, SIMULATE_UNITS, params_provenance
+
+    normal = result.wheels["normal_force"]
+    wheels = {
+        label: {"normal_force_mean": float(np.mean(normal[:, k])) if normal.size else None}
+        for k, label in enumerate(result.wheel_labels)
+    }
+    return {
+        "schema": SIMULATE_SCHEMA,
+        **payload,
+        "params": params_provenance(params),
+        "wheels": wheels,
+        "units": dict(SIMULATE_UNITS),
+    }
+
+
 def vehicle_summary(metadata: dict[str, Any]) -> dict[str, float]:
     """With ``--vehicle-mass-per-axle``: ``vehicle_speed_start`` / ``_end`` [m/s] and
     ``vehicle_impulse`` [N s] (sum of the wheels' longitudinal contact forces x dt over the
@@ -410,7 +430,7 @@ def _run(args: argparse.Namespace) -> int:
             )
         finally:
             close_progress()
-        payload = summary(result, paths)
+        payload = versioned(summary(result, paths), result, params)
         payload.update(_indices_summary(sim, result, params, scenario.flange))
         if args.json:
             print(dump_json(payload))
