@@ -4,7 +4,11 @@ Every sub-command takes ``--params FILE``, repeated ``--set section.key=value`` 
 ``--support track|rollers``; ``wheelset-mj --version`` prints the installed version. Errors a
 user can fix (``WheelsetError``, ``ContactInputError``) print one line,
 ``wheelset-mj: error: ...``, and exit with code 2. ``simulate`` exits with a code per run
-status (``wheelset_mj.commands.simulate.EXIT_CODES_HELP``, shown by ``wheelset-mj --help``).
+status (``wheelset_mj.commands.exit_codes.EXIT_CODES_HELP``, shown by ``wheelset-mj --help``).
+
+Only the command that runs is imported: the others are listed from
+``wheelset_mj.commands.COMMAND_SUMMARIES``, so ``--help`` and ``--version`` import neither
+mujoco nor numba (``scripts/bench_cli_startup.py`` measures the wall time).
 """
 
 from __future__ import annotations
@@ -16,7 +20,7 @@ import sys
 from collections.abc import Sequence
 
 from contact_plugin import ContactInputError
-from wheelset_mj.commands import COMMAND_MODULES
+from wheelset_mj.commands import COMMAND_MODULES, COMMAND_SUMMARIES
 from wheelset_mj.errors import WheelsetError
 
 EXIT_USAGE = 2
@@ -30,10 +34,11 @@ def package_version() -> str:
     return __version__
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every registered sub-command."""
-    from wheelset_mj.commands.common import common_parent_parser
-    from wheelset_mj.commands.simulate import EXIT_CODES_HELP
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser: every registered sub-command, the one ``argv`` names (its first
+    token that is not an option; all of them with ``argv=None``) with its full options, the
+    others listed by name and help (``COMMAND_SUMMARIES``) without importing them."""
+    from wheelset_mj.commands.exit_codes import EXIT_CODES_HELP
 
     parser = argparse.ArgumentParser(
         prog="wheelset-mj",
@@ -43,9 +48,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {package_version()}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    parent = common_parent_parser()
+    parent: argparse.ArgumentParser | None = None  # built on first use (it loads config)
+    chosen = None if argv is None else next((a for a in argv if not a.startswith("-")), "")
     for name in COMMAND_MODULES:
+        listed = COMMAND_SUMMARIES.get(name)
+        if listed is not None and chosen is not None and listed[0] != chosen:
+            sub.add_parser(listed[0], help=listed[1], add_help=False)
+            continue
         module = importlib.import_module(f"wheelset_mj.commands.{name}")
+        if parent is None:
+            from wheelset_mj.commands.common import common_parent_parser
+
+            parent = common_parent_parser()
         module.register(sub, parent)
     return parser
 
@@ -53,8 +67,9 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the process exit code."""
     os.environ.setdefault("MPLBACKEND", "Agg")  # figures are files: no GUI backend (unless set)
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    words = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(words)
+    args = parser.parse_args(words)
     try:
         code: int = args.handler(args)
     except (WheelsetError, ContactInputError) as exc:

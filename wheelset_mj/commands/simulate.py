@@ -16,6 +16,7 @@ import numpy as np
 from contact_plugin import POLACH_SETS
 from wheelset_mj.analysis.signals import run_frequency
 from wheelset_mj.commands.common import dump_json
+from wheelset_mj.commands.exit_codes import EXIT_CODES_HELP
 from wheelset_mj.config.params import load_params
 from wheelset_mj.config.scenario import (
     VALID_CREEP_MODELS,
@@ -37,15 +38,6 @@ EXIT_CODES = {
     RunStatus.SLIDING: 6,  # a wheel in gross sliding (axle or roller torque beyond adhesion)
     RunStatus.INTERRUPTED: 130,  # 128 + signal: 130 SIGINT (and stop()), 143 SIGTERM, 129 SIGHUP
 }
-EXIT_CODES_HELP = """exit codes (simulate):
-  0    the run completed
-  2    bad input: one line 'wheelset-mj: error: ...' names the field and the fix
-  3    the run diverged (non-finite or runaway state, or a MuJoCo instability warning)
-  4    the wheelset derailed
-  5    an output could not be written (disk full, ...): the run was stopped as 'failed'
-  6    a wheel slid (gross sliding: axle or roller torque beyond the adhesion limit)
-  130  interrupted by SIGINT (Ctrl-C); 143 by SIGTERM, 129 by SIGHUP
-  files written up to the stop are complete and readable in every case"""
 
 
 def register(sub: Any, parent: argparse.ArgumentParser) -> None:
