@@ -50,7 +50,11 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         epilog=EXIT_CODES_HELP,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("scenario", nargs="?", help="scenario TOML file (see scenarios/)")
+    p.add_argument(
+        "scenario",
+        nargs="?",
+        help="a scenario TOML file or a shipped scenario's name (wheelset-mj params --list)",
+    )
     p.add_argument("--speed", type=_speed_arg, help="V: m/s or with a unit (30, 30m/s, 250km/h)")
     p.add_argument("--duration", type=float, help="simulated time [s]")
     p.add_argument("--initial-lateral", type=float, help="v(0) [m]")

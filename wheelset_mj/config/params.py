@@ -26,7 +26,7 @@ from contact_plugin import (
     WheelsetParams,
     profile_params_from_dict,
 )
-from wheelset_mj.config.files import data_path, shipped_params_names
+from wheelset_mj.config.files import data_path, is_bare_name, shipped_params_names
 from wheelset_mj.config.rig import RIG_KEYS, RigParams, rig_params_from_dict
 from wheelset_mj.errors import ParameterError, WheelsetError
 
@@ -377,8 +377,14 @@ def resolve_params_path(path: str | Path | None) -> Path:
     if path is None:
         return REFERENCE_PARAMS
     text = str(path)
-    if text in shipped_params_names():
+    names = shipped_params_names()
+    if text in names:
         return PARAMS_DIR / f"{text}.toml"
+    if is_bare_name(text) and not Path(text).is_file():
+        raise ParameterError(
+            f"parameter set {text!r} is neither a file nor a shipped set; shipped: "
+            f"{', '.join(names)} (wheelset-mj params --list)"
+        )
     return Path(path)
 
 

@@ -207,8 +207,25 @@ def scenario_from_dict(raw: dict[str, Any], base_dir: Path | None = None) -> Sce
     return validate_scenario(Scenario(**values))
 
 
+def resolve_scenario_path(path: str | Path) -> Path:
+    """The file of a scenario: a shipped name (``hunting_rollers``; ``shipped_scenario_names``)
+    or a path; a bare name that is neither is refused in one line listing the shipped ones."""
+    from wheelset_mj.config.files import is_bare_name, scenario_path, shipped_scenario_names
+
+    text = str(path)
+    if Path(text).is_file() or not is_bare_name(text):
+        return Path(text)
+    names = shipped_scenario_names()
+    if text in names:
+        return scenario_path(text)
+    raise ScenarioError(
+        f"scenario {text!r} is neither a file nor a shipped scenario; shipped: "
+        f"{', '.join(names)} (wheelset-mj params --list)"
+    )
+
+
 def load_scenario(path: str | Path) -> Scenario:
-    """Load and validate a scenario TOML file."""
-    path = Path(path)
+    """Load and validate a scenario: a TOML file or a shipped scenario's name."""
+    path = resolve_scenario_path(path)
     raw = read_toml_file(path, "scenario", ScenarioError)
     return scenario_from_dict(raw, base_dir=path.parent)
