@@ -56,11 +56,14 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
             sub.add_parser(listed[0], help=listed[1], add_help=False)
             continue
         module = importlib.import_module(f"wheelset_mj.commands.{name}")
-        if parent is None:
-            from wheelset_mj.commands.common import common_parent_parser
+        from wheelset_mj.commands.common import apply_conventions, common_parent_parser
 
+        if parent is None:
             parent = common_parent_parser()
+        before = set(sub.choices)
         module.register(sub, parent)
+        for command in set(sub.choices) - before:
+            apply_conventions(sub.choices[command], command)
     return parser
 
 
@@ -68,6 +71,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the process exit code."""
     os.environ.setdefault("MPLBACKEND", "Agg")  # figures are files: no GUI backend (unless set)
     words = list(sys.argv[1:] if argv is None else argv)
+    if any(not w.startswith("-") for w in words):  # a command: its old option names too
+        from wheelset_mj.commands.common import rewrite_deprecated
+
+        words = rewrite_deprecated(words)
     parser = build_parser(words)
     args = parser.parse_args(words)
     try:

@@ -66,7 +66,7 @@ def test_creep_laws_never_return_nan(law, creepage):
 
 @pytest.mark.slow
 def test_patch_with_a_huge_creepage_is_not_nan():
-    out = cli("patch", "--creepage", "1e300", "0", "0", "--model", "fastsim", "--json")
+    out = cli("patch", "--creepage", "1e300", "0", "0", "--creep-model", "fastsim", "--json")
     if out.returncode == 0:
         assert all(math.isfinite(v) for v in json.loads(out.stdout)["forces"].values())
     else:

@@ -38,11 +38,11 @@ def _main(*argv: str) -> tuple[int, str, str]:
         (["geometry", "--yaw", "0.2"], ["--yaw = 0.2 rad", "+-0.1 rad"]),
         (["geometry", "--params", "s1002_uic60", "--lateral", "1"], ["--lateral", "0.03 m"]),
         (["patch", "--grid", "100000", "100000"], ["--grid 100000 100000", "at most 1000000"]),
-        (["patch", "--grid", "41", "40", "--model", "exact"], ["at most 1600", "exact"]),
+        (["patch", "--grid", "41", "40", "--creep-model", "exact"], ["at most 1600", "exact"]),
         (["creep-curve", "--grid", "50", "50", "--compare-exact"], ["--grid 50 50", "1600"]),
         (["patch", "--creepage", "1e300", "0", "0"], ["--creepage VX = 1e+300", "<= 1"]),
         (["patch", "--creepage", "0", "-1.5", "0"], ["--creepage VY = -1.5", "+-1"]),
-        (["patch", "--creepage", "0", "0", "1e300", "--model", "table"], ["SPIN", "+-1000"]),
+        (["patch", "--creepage", "0", "0", "1e300", "--creep-model", "table"], ["SPIN", "+-1000"]),
         (["patch", "--normal-load", "1e300"], ["--normal-load = 1e+300 N", "1e+07 N"]),
         # Simulation: speed <= MAX_SPEED (1e6 m/s was a traceback in the indices), steps <=
         # MAX_STEPS (dt = 1e-300 s was a traceback in mj_step)
@@ -66,8 +66,8 @@ def test_out_of_range_options_are_one_line_errors(argv, needles):
     [
         ["geometry", "--lateral", str(DERAIL), "--json"],
         ["geometry", "--lateral", str(-DERAIL), "--yaw", str(MAX_INITIAL_YAW), "--json"],
-        ["patch", "--creepage", "1", "-1", "1000", "--model", "table", "--json"],
-        ["patch", "--creepage", "-1", "1", "-1000", "--model", "saturated", "--json"],
+        ["patch", "--creepage", "1", "-1", "1000", "--creep-model", "table", "--json"],
+        ["patch", "--creepage", "-1", "1", "-1000", "--creep-model", "saturated", "--json"],
         ["patch", "--normal-load", "1e7", "--creepage", "1", "1", "0", "--json"],
         ["patch", "--grid", "1000", "1000", "--json"],
     ],
@@ -82,7 +82,9 @@ def test_values_at_the_bounds_give_finite_results(argv):
 
 def test_patch_at_gross_sliding_is_mu_n_for_the_saturated_law():
     """At the creepage bound the Shen-Hedrick-Elkins law is saturated: |T| = mu N (1e-9)."""
-    code, stdout, _ = _main("patch", "--creepage", "1", "-1", "0", "--model", "saturated", "--json")
+    code, stdout, _ = _main(
+        "patch", "--creepage", "1", "-1", "0", "--creep-model", "saturated", "--json"
+    )
     assert code == 0
     p = json.loads(stdout)
     mu_n = p["friction_coefficient"] * p["normal_load"]

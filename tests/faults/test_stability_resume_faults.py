@@ -97,7 +97,7 @@ def _wait_for_lines(path: Path, proc: subprocess.Popen, n: int, timeout: float =
     raise AssertionError("the sweep wrote no point in time")
 
 
-CLI_ARGS = ["stability", "--model", "full-order", "--speeds", "1:150:0.05", "--json"]
+CLI_ARGS = ["stability", "--linear-model", "full-order", "--speeds", "1:150:0.05", "--json"]
 CLI_SPEEDS = 2981  # 1:150:0.05, HI included
 
 

@@ -100,3 +100,112 @@ def _json_safe(value: Any) -> Any:
 def dump_json(payload: dict[str, Any]) -> str:
     """JSON text with non-finite floats as null and numpy scalars as plain numbers."""
     return json.dumps(_json_safe(payload), indent=2)
+
+
+# ---- one interface for every command: names, units, defaults --------------------------------
+
+PHYSICAL_OPTIONS: dict[str, str] = {
+    "--speed": "speed",
+    "--duration": "time",
+    "--dt": "time",
+    "--settle": "time",
+    "--segment": "time",
+    "--initial-lateral": "length",
+    "--lateral": "length",
+    "--longitudinal": "length",
+    "--initial-yaw": "angle",
+    "--yaw": "angle",
+    "--normal-load": "force",
+    "--axle-torque": "torque",
+    "--vehicle-mass-per-axle": "mass",
+    "--ramp-rate": "acceleration",
+}
+"""Options that are physical quantities, by dimension: every command reads them through
+``wheelset_mj.config.units.parse_quantity`` (``5mm``, ``20kN``, ``250km/h``; a plain number is
+SI as before). ``apply_conventions`` puts the parser on every such option whose type is float."""
+
+RENAMED_OPTIONS: dict[tuple[str, str], str] = {
+    ("patch", "--model"): "--creep-model",
+    ("creep-curve", "--model"): "--creep-model",
+    ("stability", "--model"): "--linear-model",
+}
+"""(command, old option) -> new option: one name per concept (``--creep-model`` the creep law,
+``--linear-model`` the stability model's type). The old names are deprecated aliases for one
+release: ``rewrite_deprecated`` turns them into the new ones with a warning line."""
+
+
+def quantity_type(dimension: str, option: str) -> Any:
+    """An argparse ``type`` reading ``option`` as a quantity of ``dimension`` (SI result)."""
+    from wheelset_mj.config.units import parse_quantity
+    from wheelset_mj.errors import ScenarioError
+
+    def parse(text: str) -> float:
+        try:
+            return float(text)  # a plain number: SI, checked by the command as before
+        except ValueError:
+            pass
+        try:
+            return parse_quantity(text, dimension, option)
+        except ScenarioError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    parse.__name__ = dimension  # argparse names the type in its messages
+    return parse
+
+
+def _default_text(value: Any) -> str:
+    if isinstance(value, list | tuple):
+        return " ".join(str(v) for v in value)
+    return str(value)
+
+
+def apply_conventions(parser: argparse.ArgumentParser, command: str) -> None:
+    """Hold ``command``'s parser to the shared conventions: the renamed options under their new
+    names (``RENAMED_OPTIONS``), units on every physical option (``PHYSICAL_OPTIONS``), and
+    every default shown in ``--help`` (appended where the help does not say it)."""
+    for (name, old), new in RENAMED_OPTIONS.items():
+        action = parser._option_string_actions.get(old) if name == command else None
+        if action is None:
+            continue
+        del parser._option_string_actions[old]
+        action.option_strings = [new if s == old else s for s in action.option_strings]
+        parser._option_string_actions[new] = action
+    for action in parser._actions:
+        if not action.option_strings or action.help == argparse.SUPPRESS:
+            continue
+        dimension = next(
+            (PHYSICAL_OPTIONS[s] for s in action.option_strings if s in PHYSICAL_OPTIONS), None
+        )
+        if dimension is not None and action.type is float and action.nargs is None:
+            action.type = quantity_type(dimension, action.option_strings[0])
+            if dimension != "speed":
+                from wheelset_mj.config.units import QUANTITY_UNITS
+
+                units = ", ".join(QUANTITY_UNITS[dimension])
+                action.help = f"{(action.help or '').rstrip()}; units: {units}".lstrip("; ")
+        default = action.default
+        shown = default not in (None, False, [], argparse.SUPPRESS) and action.nargs != 0
+        if shown and "default" not in (action.help or ""):
+            text = (action.help or "").rstrip()
+            action.help = f"{text} (default: {_default_text(default)})".lstrip()
+
+
+def rewrite_deprecated(argv: list[str]) -> list[str]:
+    """``argv`` with the deprecated option names of its command replaced by the new ones
+    (``RENAMED_OPTIONS``), a warning line on stderr for each."""
+    import sys
+
+    command = next((a for a in argv if not a.startswith("-")), "")
+    out = []
+    for word in argv:
+        name, eq, value = word.partition("=")
+        new = RENAMED_OPTIONS.get((command, name))
+        if new is not None:
+            print(
+                f"wheelset-mj: warning: {command} {name} is deprecated, use {new} (the old name "
+                "goes in the next release)",
+                file=sys.stderr,
+            )
+            word = new + eq + value
+        out.append(word)
+    return out

@@ -8,7 +8,7 @@ Ranges and why:
   FASTSIM is O(NX NY) per call (measured: 0.04 ms at 20 x 20, 36 ms at 1000 x 1000) and its
   error falls as 1/NX (measured at the paper's Table 3 creepages: 20 x 20 is within 0.13 % of
   mu N of the 1000 x 1000 forces, 100 x 100 within 0.03 %); 1e5 x 1e5 ran for minutes.
-- ``--grid`` with ``--model exact``: NX x NY <= ``MAX_EXACT_CELLS`` = 1600 (40 x 40). Kalker's
+- ``--grid`` with ``--creep-model exact``: NX x NY <= ``MAX_EXACT_CELLS`` = 1600 (40 x 40). Kalker's
   exact solver is a dense solve over 2 NX NY unknowns, O((NX NY)^3): measured 0.26 s at
   20 x 20, 1.25 s at 30 x 30, 4.2 s at 40 x 40 per call (more than 25 s at 60 x 60), and
   ``creep-curve`` calls it once per point.
@@ -57,7 +57,7 @@ def check_grid(model: str, grid: Sequence[int]) -> tuple[int, int]:
             "converges as 1/NX (20 x 20 is within 0.13 % of mu N of 1000 x 1000)"
         )
         raise ScenarioError(
-            f"--grid {nx} {ny} asks for {nx * ny} cells; at most {limit} with --model "
+            f"--grid {nx} {ny} asks for {nx * ny} cells; at most {limit} with --creep-model "
             f"{model} ({reason}); lower NX NY"
         )
     return nx, ny

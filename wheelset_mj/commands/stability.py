@@ -134,7 +134,7 @@ def _run_profiles(args: argparse.Namespace, params: Any, speeds: Any) -> int:
     from wheelset_mj.errors import ScenarioError
 
     for option, given in (
-        ("--model numerical", args.model == "numerical"),
+        ("--linear-model numerical", args.model == "numerical"),
         ("--creepage-factor", args.creepage_factor is not None),
         ("--contact-frame track", args.contact_frame != "wheelset"),
         ("--plot", args.plot is not None),
@@ -142,7 +142,7 @@ def _run_profiles(args: argparse.Namespace, params: Any, speeds: Any) -> int:
         if given:
             raise ScenarioError(
                 f"{option} does not apply to a [profiles] parameter set ({params.source}): "
-                "drop it (use --model full-order or closed-form)"
+                "drop it (use --linear-model full-order or closed-form)"
             )
     method = (
         LinearMethod.EQUIVALENT_CONICITY if args.model == "closed-form" else LinearMethod.ANY_MODEL

@@ -1,5 +1,10 @@
-"""Speeds with units: one parser for every place a speed is given, one formatter for every place
-one is shown.
+"""Physical quantities with units: one parser for every place a speed, length, time, force,
+mass, angle, torque or acceleration is given (``parse_speed``, ``parse_quantity``), one
+formatter for every place a speed is shown.
+
+A quantity is a number with an optional unit; no unit is the SI unit (``QUANTITY_UNITS``: the
+units of each dimension, case-sensitive as written there except for speeds; spaces inside a
+unit are ignored, so ``20 kN``, ``20kN``, ``2 kN m`` and ``2kNm`` all read).
 
 A speed is a number with an optional unit: ``250km/h``, ``250 km/h``, ``69.4m/s``, ``69.4``
 (no unit: m/s, the project's SI default). Units: ``m/s`` (also ``mps``), ``km/h`` (also ``kmh``,
@@ -31,6 +36,68 @@ def _unit_factor(unit: str, text: str, field: str) -> float:
             "for example 250km/h"
         )
     return factor
+
+
+QUANTITY_UNITS: dict[str, dict[str, float]] = {
+    "length": {"m": 1.0, "cm": 1e-2, "mm": 1e-3, "um": 1e-6, "km": 1e3},
+    "time": {"s": 1.0, "ms": 1e-3, "us": 1e-6, "min": 60.0, "h": 3600.0},
+    "force": {"N": 1.0, "kN": 1e3, "MN": 1e6},
+    "mass": {"kg": 1.0, "t": 1e3, "g": 1e-3},
+    "angle": {"rad": 1.0, "mrad": 1e-3, "urad": 1e-6, "deg": math.pi / 180.0},
+    "torque": {"Nm": 1.0, "kNm": 1e3},
+    "acceleration": {"m/s^2": 1.0, "m/s2": 1.0, "km/h/s": KMH},
+    "frequency": {"Hz": 1.0, "kHz": 1e3},
+}
+"""Units per dimension and their factor to the SI unit (the first of each)."""
+
+_EXAMPLES = {
+    "length": "5mm",
+    "time": "500ms",
+    "force": "20kN",
+    "mass": "3t",
+    "angle": "2mrad",
+    "torque": "2kNm",
+    "acceleration": "1m/s^2",
+    "frequency": "5Hz",
+}
+
+_QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Z/^0-9 ]*?)\s*$")
+
+
+def parse_quantity(
+    value: str | float | int, dimension: str, field: str, positive: bool = False
+) -> float:
+    """A quantity of ``dimension`` (a key of ``QUANTITY_UNITS``, or "speed": ``parse_speed``)
+    in its SI unit, from a number (SI) or a string with an optional unit (``5mm``, ``20kN``,
+    ``0.5 s``, ``2deg``). ``positive``: refuse values <= 0. Raises ``ScenarioError`` in one
+    line naming ``field``, the units known and an example."""
+    if dimension == "speed":
+        return parse_speed(value, field, positive=positive)
+    units = QUANTITY_UNITS[dimension]
+    si = next(iter(units))
+    example = f"for example {_EXAMPLES[dimension]} or a plain number in {si}"
+    if isinstance(value, bool):
+        raise ScenarioError(f"{field} must be a {dimension}, {example}; got {value!r}")
+    if isinstance(value, int | float):
+        number, text = float(value), repr(value)
+    else:
+        text = str(value)
+        match = _QUANTITY.match(text)
+        if match is None:
+            raise ScenarioError(f"{field} must be a {dimension}, {example}; got {text!r}")
+        unit = match.group(2).replace(" ", "")
+        factor = units.get(unit) if unit else 1.0
+        if factor is None:
+            raise ScenarioError(
+                f"{field}: unknown {dimension} unit {unit!r} in {text!r}; use "
+                f"{', '.join(units)} (no unit: {si})"
+            )
+        number = float(match.group(1)) * factor
+    if not math.isfinite(number):
+        raise ScenarioError(f"{field} must be finite, got {text}")
+    if positive and number <= 0.0:
+        raise ScenarioError(f"{field} must be > 0, got {text}")
+    return number
 
 
 def parse_speed(value: str | float | int, field: str = "speed", positive: bool = True) -> float:
@@ -135,8 +202,10 @@ def format_speed(speed: float, digits: int = 4) -> str:
 __all__ = [
     "KMH",
     "MAX_RANGE_POINTS",
+    "QUANTITY_UNITS",
     "format_speed",
     "inclusive_range",
+    "parse_quantity",
     "parse_speed",
     "parse_speed_range",
     "range_count",

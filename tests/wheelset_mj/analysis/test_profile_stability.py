@@ -59,11 +59,11 @@ def test_cli_profile_set_any_model(run_cli) -> None:  # type: ignore[no-untyped-
 
 
 def test_cli_profile_set_closed_form_at_equivalent_conicity(run_cli) -> None:  # type: ignore[no-untyped-def]
-    """``--model closed-form``: the closed form at the Klingel equivalent conicity (3 mm),
+    """``--linear-model closed-form``: the closed form at the Klingel equivalent conicity (3 mm),
     equal to ``closed_form_critical_speed`` at that conicity."""
     params = load_params("s1002_uic60").with_support("rollers")
     out = run_cli(
-        ["stability", "--params", "s1002_uic60", "--support", "rollers", "--model",
+        ["stability", "--params", "s1002_uic60", "--support", "rollers", "--linear-model",
          "closed-form", "--speeds", "1:150:1", "--json"]
     )  # fmt: skip
     assert out.code == 0, out.err
@@ -79,7 +79,7 @@ def test_cli_profile_set_closed_form_at_equivalent_conicity(run_cli) -> None:  #
     )
 
 
-@pytest.mark.parametrize("option", [["--plot", "x.png"], ["--model", "numerical"]])
+@pytest.mark.parametrize("option", [["--plot", "x.png"], ["--linear-model", "numerical"]])
 def test_cli_profile_set_refuses_dicone_only_options(run_cli, option: list[str]) -> None:  # type: ignore[no-untyped-def]
     out = run_cli(["stability", "--params", "s1002_uic60", *option])
     assert out.code == 2

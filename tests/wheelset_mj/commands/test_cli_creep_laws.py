@@ -1,4 +1,4 @@
-"""``wheelset-mj patch --model exact|polach|table|fastrip`` (same JSON keys as the default
+"""``wheelset-mj patch --creep-model exact|polach|table|fastrip`` (same JSON keys as the default
 FASTSIM patch) and ``wheelset-mj creep-curve``, in-process through the ``run_cli`` fixture."""
 
 import json
@@ -22,7 +22,7 @@ def test_patch_models_keep_the_keys(run_cli, model):
     code, out, _ = run_cli(["patch", "--support", "rollers", "--json"])
     assert code == 0
     base = json.loads(out)
-    code, out, err = run_cli(["patch", "--support", "rollers", "--model", model, "--json"])
+    code, out, err = run_cli(["patch", "--support", "rollers", "--creep-model", model, "--json"])
     assert code == 0, err
     got = json.loads(out)
     assert _keys(got) == _keys(base)
@@ -31,7 +31,7 @@ def test_patch_models_keep_the_keys(run_cli, model):
 
 def test_patch_exact_is_the_solver(run_cli):
     code, out, _ = run_cli(
-        ["patch", "--support", "track", "--model", "exact", "--grid", "12", "12", "--json"]
+        ["patch", "--support", "track", "--creep-model", "exact", "--grid", "12", "12", "--json"]
     )
     assert code == 0
     d = json.loads(out)
@@ -53,7 +53,7 @@ def test_patch_fastrip_at_small_creepage_is_kalkers_linear_theory(run_cli, suppo
     over the strips alone is 1/(2 ny^2) = 0.125 %)."""
     vx, vy, spin = 1e-5, 1e-5, 1e-3
     code, out, err = run_cli(
-        ["patch", "--support", support, "--model", "fastrip", "--creepage", vx, vy, spin,
+        ["patch", "--support", support, "--creep-model", "fastrip", "--creepage", vx, vy, spin,
          "--json"]
     )  # fmt: skip
     assert code == 0, err
@@ -68,7 +68,7 @@ def test_patch_fastrip_at_small_creepage_is_kalkers_linear_theory(run_cli, suppo
 
 
 def test_creep_curve_fastrip_slides_where_the_strip_theory_says(run_cli):
-    """``creep-curve --model fastrip``: pure vx, the strips' slip length d = a |kx vx| with
+    """``creep-curve --creep-model fastrip``: pure vx, the strips' slip length d = a |kx vx| with
     kx = -2 G C11 / (pi^2 mu p0), p0 = 3 N / (2 pi a b) (fastrip module docstring), so every
     strip slides from vx* = pi^2 mu p0 / (2 G C11) on (p0 within 1/(2 ny^2) = 0.125 % of
     3 N / (2 pi a b): ``fastrip.peak_pressure``). At 0.9 vx* the central strips (h_j > 0.9 a)
@@ -81,7 +81,7 @@ def test_creep_curve_fastrip_slides_where_the_strip_theory_says(run_cli):
     p0 = 3 * d["normal_load"] / (2 * math.pi * d["a"] * d["b"])
     v_star = math.pi**2 * d["friction_coefficient"] * p0 / (2 * co.shear_modulus * co.c11)
     code, out, err = run_cli(
-        ["creep-curve", "--support", "rollers", "--model", "fastrip", "--creepage-axis", "x",
+        ["creep-curve", "--support", "rollers", "--creep-model", "fastrip", "--creepage-axis", "x",
          "--range", f"0:{1.8 * v_star!r}:{0.9 * v_star!r}", "--json"]
     )  # fmt: skip
     assert code == 0, err
@@ -99,7 +99,7 @@ def test_creep_curve_fastrip_slides_where_the_strip_theory_says(run_cli):
 def test_creep_curve_json_and_plot(run_cli, tmp_path):
     png = tmp_path / "c.png"
     code, out, err = run_cli(
-        ["creep-curve", "--support", "rollers", "--model", "polach", "--creepage-axis", "x",
+        ["creep-curve", "--support", "rollers", "--creep-model", "polach", "--creepage-axis", "x",
          "--range", "0:0.004:0.001", "--json", "--plot", str(png)]
     )  # fmt: skip
     assert code == 0, err

@@ -1,4 +1,4 @@
-"""``wheelset-mj patch --model fastsim-...``: FASTSIM's variants selectable by name, the same
+"""``wheelset-mj patch --creep-model fastsim-...``: FASTSIM's variants selectable by name, the same
 JSON keys as the default law, the numbers equal to the library's (``fastsim_variants``)."""
 
 import json
@@ -10,7 +10,7 @@ from contact_plugin.mechanics.fastsim_variants import FASTSIM_VARIANTS, make_var
 
 @pytest.mark.parametrize("name", sorted(FASTSIM_VARIANTS))
 def test_patch_selects_each_variant(run_cli, name):
-    code, out, err = run_cli(["patch", "--model", name, "--grid", "16", "12", "--json"])
+    code, out, err = run_cli(["patch", "--creep-model", name, "--grid", "16", "12", "--json"])
     assert code == 0, err
     d = json.loads(out)
     code, base, err = run_cli(["patch", "--json"])
@@ -26,5 +26,5 @@ def test_patch_selects_each_variant(run_cli, name):
 
 
 def test_unknown_variant_is_a_usage_error(run_cli):
-    code, _, err = run_cli(["patch", "--model", "fastsim-cubic"])
+    code, _, err = run_cli(["patch", "--creep-model", "fastsim-cubic"])
     assert code == 2 and "fastsim-elliptic" in err

@@ -43,7 +43,7 @@ def test_patch_linear_model_and_text(run_cli):
     code, out, err = run_cli(
         [
             "patch",
-            "--model",
+            "--creep-model",
             "linear",
             "--creepage",
             "1e-3",

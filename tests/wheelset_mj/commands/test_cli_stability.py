@@ -20,7 +20,7 @@ def test_json_payload_with_bogie_load_has_a_critical_speed(run_cli):
         "rollers",
         "--kinematics",
         "exact",
-        "--model",
+        "--linear-model",
         "numerical",
         "--set",
         "load.extra_axle_load=107910",
