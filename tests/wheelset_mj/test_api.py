@@ -167,3 +167,15 @@ def test_every_column_of_a_vehicle_has_a_unit():
     names = ["time", "frame/lateral", "axle1/yaw", "axle1/spin_rate", "creepage_x_axle1/left"]
     assert [column_unit(n) for n in names] == ["s", "m", "rad", "rad/s", "-"]
     assert set(SERIES_UNITS) >= {"normal_force", "spin_moment", "adhesion_fraction"}
+
+
+def test_result_to_parquet_reads_back_every_column_bit_for_bit_with_units(tmp_path):
+    pq = pytest.importorskip("pyarrow.parquet")
+    result = Simulation(load_params(), speed=30.0).run(0.02, initial_lateral=1e-3)
+    table = pq.read_table(result.to_parquet(tmp_path / "run.parquet"))
+    cols = result.columns()
+    assert table.column_names == list(cols)
+    for name, values in cols.items():
+        np.testing.assert_array_equal(table.column(name).to_numpy(), values)
+        assert table.schema.field(name).metadata[b"unit"].decode() == column_unit(name)
+    assert b'"status": "completed"' in table.schema.metadata[b"wheelset_mj"]

@@ -180,6 +180,27 @@ class Result:
         )  # fmt: skip
         return df
 
+    def to_parquet(self, path: str | Path) -> Path:
+        """Write every column of ``columns`` as Parquet (float64, the column's unit in its field
+        metadata ``unit``, the run's status and settings as JSON in the schema metadata under
+        ``wheelset_mj``, as ``wheelset-mj export --format parquet`` does); returns the path."""
+        import json
+
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        cols, units = self.columns(), self.units()
+        fields = [pa.field(n, pa.float64(), metadata={b"unit": units[n].encode()}) for n in cols]
+        run = {
+            "status": self.status.value, "message": self.message, "dt": self.dt,
+            "speed": self.speed, "support": self.support, "creep_model": self.creep_model,
+            "kinematics": self.kinematics, "vehicle": self.vehicle,
+        }  # fmt: skip
+        schema = pa.schema(fields, metadata={b"wheelset_mj": json.dumps({"run": run}).encode()})
+        arrays = [pa.array(np.asarray(v, dtype=np.float64)) for v in cols.values()]
+        pq.write_table(pa.Table.from_arrays(arrays, schema=schema), str(path))
+        return Path(path)
+
     def to_csv(self, path: str | Path) -> Path:
         """Write every column (SI units, see ``Result``) with a header row; returns the path."""
         path = Path(path)
