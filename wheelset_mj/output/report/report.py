@@ -217,6 +217,7 @@ def make_report(
     for index, (name, step) in enumerate(steps, 1):
         rc.log(f"compare: [{index}/{len(steps)}] {name}", progress)
         step()
+    report.sections.insert(1, sections.summary(report.numbers))  # the answer first
     path = out / "report.md"
     path.write_text(report.markdown())
     rc.log(f"compare: wrote {path} in {time.perf_counter() - start:.1f} s", progress)

@@ -45,3 +45,28 @@ def test_compare_command_prints_where_it_wrote(compare_run):
     assert code == 0, err
     last = "compare: [13/13] the full car on track and on an eight-roller rig"
     assert "report.md" in out and last in err
+
+
+def _summary_rows(text: str) -> list[tuple[str, str, int]]:
+    block = text.split("## Summary", 1)[1].split("\n## ", 1)[0]
+    rows = [line.split("|")[1:4] for line in block.splitlines() if line.startswith("| ")]
+    return [(w.strip(), v.strip(), int(s)) for w, v, s in rows[1:]]
+
+
+def _section(text: str, number: int) -> str:
+    return text.split(f"\n## {number}. ", 1)[1].split("\n## ", 1)[0]
+
+
+def test_the_summary_comes_first_and_its_numbers_are_the_sections(compare_run):
+    """The report opens with five numbers; each is printed, digit for digit, in the section
+    the summary names (a test reads both); the parameter set is named, not a path."""
+    text = (compare_run.out_dir / "report.md").read_text()
+    assert text.index("## Summary") < text.index("## 1. Tables 1-4")
+    rows = _summary_rows(text)
+    assert len(rows) == 5
+    numbers = compare_run.report.numbers
+    for what, value, section in rows:
+        assert value in _section(text, section), (what, value, section)
+    assert rows[0][1] == f"{numbers['critical_speeds_kmh']['track'][0]:.1f}"
+    assert rows[3][1] == f"{numbers['creepage_factor']['paper']:.4f}"
+    assert str(compare_run.out_dir) not in text and "/models/params/" not in text
