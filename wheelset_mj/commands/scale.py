@@ -34,8 +34,9 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--kinematics",
         choices=["paper", "exact"],
-        default="paper",
-        help="kinematics of the critical-speed similarity check (default paper)",
+        default="exact",
+        help="kinematics of the critical-speed similarity check (default exact, as in every "
+        "command)",
     )
     p.add_argument("--json", action="store_true", help="print the similarity report as JSON")
     p.set_defaults(handler=run)

@@ -27,8 +27,10 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--kinematics",
         choices=["paper", "exact"],
-        default="paper",
-        help="contact kinematics filling the linear model (default: paper)",
+        default="exact",
+        help="contact kinematics filling the linear model: exact (the default, as in every "
+        "command) or the paper's closed forms (on rollers they overstate the longitudinal "
+        "creepage factor)",
     )
     p.add_argument(
         "--model",

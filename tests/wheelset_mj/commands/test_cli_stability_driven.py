@@ -17,7 +17,7 @@ def test_json_table_equals_the_library(run_cli):
     d = json.loads(out.out)
     assert d["model"] == "any-model" and d["support"] == "rollers"
     assert [r["drive"] for r in d["rows"]] == ["ideal", "independent"]
-    lib = critical_speeds(load_params(None), ["ideal", "independent"], [1.0])
+    lib = critical_speeds(load_params(None), ["ideal", "independent"], [1.0], kinematics="exact")
     for row, ref in zip(d["rows"], lib.rows, strict=True):
         assert row["speed"] == pytest.approx(ref.speed, rel=1e-12)
         assert row["speed_kmh"] == pytest.approx(ref.speed * 3.6, rel=1e-12)
@@ -75,7 +75,7 @@ def test_loop_gains_json_equals_the_library(run_cli):
     )
     assert out.code == 0, out.err
     rows = json.loads(out.out)["loop_gains"]
-    lib = loop_gain_speeds(load_params(None), "independent", [0.0, 64.0])
+    lib = loop_gain_speeds(load_params(None), "independent", [0.0, 64.0], "exact")
     assert [r["gain_factor"] for r in rows] == [0.0, 64.0]
     for row, ref in zip(rows, lib, strict=True):
         assert row["speed"] == pytest.approx(ref.speed, rel=1e-12)

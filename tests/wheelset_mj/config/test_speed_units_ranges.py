@@ -66,7 +66,7 @@ def test_stability_takes_kmh_and_gives_the_ms_result(capsys: pytest.CaptureFixtu
     kmh = json.loads(capsys.readouterr().out)
     grid = np.arange(100.0, 300.5, 10.0) / 3.6
     np.testing.assert_allclose(kmh["sweep"]["speeds"], grid, rtol=1e-14)
-    direct = analyse(reference_params(), speeds=grid)
+    direct = analyse(reference_params(), "exact", speeds=grid)  # the CLI default: exact
     assert direct.critical.speed is not None
     assert kmh["critical_speed"] == pytest.approx(direct.critical.speed, rel=1e-12)
     assert kmh["critical_speed_kmh"] == pytest.approx(3.6 * direct.critical.speed, rel=1e-12)
