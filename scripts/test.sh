@@ -15,6 +15,7 @@ bash scripts/setup_env.sh
 .venv/bin/ruff format --check wheelset_mj contact_plugin tests scripts
 .venv/bin/mypy
 .venv/bin/lint-imports
+bash scripts/build_api_docs.sh build/api   # the API reference from the docstrings (~25 s)
 
 run_tier() {
     local name=$1 marker=$2 code=0
