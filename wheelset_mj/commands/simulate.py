@@ -293,14 +293,17 @@ def exit_code(status: RunStatus, stop_signal: int | None = None) -> int:
 
 def check_output_path(path: Path, option: str, force: bool) -> Path:
     """Refuse an output that exists (without ``--force``), is a folder, or cannot be created;
-    probe it by creating it (and its folder), removing the probe if the file was new."""
+    probe it by creating it (and its folder, with a line on stderr saying so), removing the
+    probe if the file was new."""
     if path.is_dir():
         raise ScenarioError(f"{option} {path}: is a folder; pass a file path")
     existed = path.exists()
     if existed and not force:
         raise ScenarioError(f"{option} {path}: the file exists; pass --force to overwrite it")
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
+        if not path.parent.exists():
+            path.parent.mkdir(parents=True)
+            print(f"wheelset-mj: created folder {path.parent} for {option}", file=sys.stderr)
         with open(path, "ab"):
             pass
     except OSError as exc:
