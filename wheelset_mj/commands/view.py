@@ -32,8 +32,14 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--speed", type=float, default=30.0, help="V [m/s] (default 30)")
     p.add_argument("--initial-lateral", type=float, default=1e-3, help="v0 [m] (default 0.001)")
-    p.add_argument("--creep-model", default="linear", help="linear | fastsim | saturated")
-    p.add_argument("--kinematics", default="exact", help="exact | paper")
+    from wheelset_mj.config.scenario import VALID_CREEP_MODELS, VALID_KINEMATICS
+
+    p.add_argument(
+        "--creep-model", choices=VALID_CREEP_MODELS, default="linear", help="creep-force law"
+    )
+    p.add_argument(
+        "--kinematics", choices=VALID_KINEMATICS, default="exact", help="contact kinematics"
+    )
     p.add_argument(
         "--no-window",
         action="store_true",
