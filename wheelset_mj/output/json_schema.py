@@ -68,6 +68,19 @@ def schema_path(command: str = "simulate") -> Path:
     return data_path("schemas", f"{command}.schema.json")
 
 
+def source_name(source: str) -> str:
+    """A parameter set's ``source`` (``Params.source``: a file path, maybe marked " (with
+    overrides)") as shown to a reader: the file's stem (the shipped set's name), never its
+    folder, with the overrides mark kept."""
+    mark = " (with overrides)"
+    overridden = source.endswith(mark)
+    while source.endswith(mark):
+        source = source.removesuffix(mark)
+    path = Path(source)
+    name = path.stem if path.suffix == ".toml" else source
+    return name + (mark if overridden else "")
+
+
 def params_provenance(params: Params) -> dict[str, Any]:
     """``name`` (a shipped set's name, else the file's name), ``shipped`` (bool),
     ``overridden`` (``--set`` or a scenario's ``set`` changed it) and ``sha256`` (of the

@@ -78,3 +78,12 @@ def test_params_are_named_by_name_and_content_hash_not_by_path(run_cli, tmp_path
     assert shipped == {**mine, "name": "paper_dicone", "shipped": True}
     assert mine["name"] == "my_set" and not mine["shipped"]
     assert changed["overridden"] and changed["sha256"] != shipped["sha256"]
+
+
+def test_source_name_shows_the_set_not_its_folder():
+    from wheelset_mj.output.json_schema import source_name
+
+    assert source_name("/any/where/models/params/s1002_uic60.toml") == "s1002_uic60"
+    mark = " (with overrides)"
+    assert source_name(f"/x/my_set.toml{mark}{mark}") == f"my_set{mark}"
+    assert source_name("<built in code>") == "<built in code>"

@@ -76,6 +76,7 @@ from wheelset_mj.analysis.stability.rig_vs_track import (
     roller_radius_limit,
 )
 from wheelset_mj.config.params import Params, load_params, resolve_params_path
+from wheelset_mj.output.json_schema import source_name
 from wheelset_mj.vehicles.data import VehicleData, load_vehicle
 
 __all__ = [
@@ -643,7 +644,8 @@ def render(rec: BogieSectionRecord, figure_names: dict[str, str]) -> str:
     parts = [
         "## The bogie on track and on the four-roller rig",
         f"Two wheelsets under a frame (lateral, yaw, roll), secondary suspension to a fixed car "
-        f"body: {origin}, `{rec.source}`; wheelbase {rec.wheelbase:g} m; on the rig each "
+        f"body: {origin}, `{source_name(rec.source)}`; wheelbase {rec.wheelbase:g} m; on the "
+        "rig each "
         f"wheelset has its own ideal roller pair of radius r_r = {rec.roller_radius:g} m. "
         "Linear critical speeds from the bogie's MuJoCo model itself "
         "(`wheelset_mj.analysis.stability.any_model`: `mjd_transitionFD` with the native "

@@ -42,6 +42,7 @@ from wheelset_mj.analysis.profile_geometry import (
 )
 from wheelset_mj.analysis.profile_hunting import LINEAR_SPEEDS, flange_contact_lateral
 from wheelset_mj.config.params import Params, load_params
+from wheelset_mj.output.json_schema import source_name
 
 __all__ = [
     "AMPLITUDES",
@@ -183,7 +184,7 @@ def render(record: ProfilesSectionRecord, figure_names: dict[str, str]) -> str:
     )
     return (
         "## Real profiles: S1002 on UIC60, track and rollers\n\n"
-        f"Parameter set `{record.source}`: wheel `{record.wheel_profile}` on rail "
+        f"Parameter set `{source_name(record.source)}`: wheel `{record.wheel_profile}` on rail "
         f"`{record.rail_profile}`; the rollers (r_r = {record.roller_radius:g} m) carry the "
         "rail-head section revolved about their axis.\n\n"
         "Equivalent conicity against amplitude (EN 15302's definition: the Klingel wavelength "

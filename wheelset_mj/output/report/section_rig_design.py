@@ -26,6 +26,7 @@ import numpy as np
 from wheelset_mj.analysis.rig_design import REPORT_PHI, RigDesign, report_radii, rig_design
 from wheelset_mj.analysis.scaling.prediction import ScaledRigComparison, scaled_rig_table
 from wheelset_mj.config.params import Params
+from wheelset_mj.output.json_schema import source_name
 
 __all__ = [
     "BIAS_PERCENT",
@@ -159,7 +160,8 @@ def render(record: RigDesignSectionRecord, figure_names: dict[str, str]) -> str:
     )
     return (
         "## Scaled rigs and the roller radius\n\n"
-        f"Parameter set `{record.source}`; linear closed-form model. A 1:{record.phi:g} rig "
+        f"Parameter set `{source_name(record.source)}`; linear closed-form model. "
+        f"A 1:{record.phi:g} rig "
         f"(rollers of radius r_r / {record.phi:g}) under each published scaling strategy: its "
         "critical speed V_c, mapped to full scale by the strategy's similarity factor phi^n; "
         "c_scale = V_c(full-scale rollers) / mapped is the scaling distortion (what the strategy "
