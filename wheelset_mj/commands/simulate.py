@@ -16,6 +16,7 @@ import numpy as np
 from contact_plugin import POLACH_SETS
 from wheelset_mj.analysis.signals import run_frequency
 from wheelset_mj.commands.common import dump_json
+from wheelset_mj.commands.exit_codes import EXIT_CODES_HELP
 from wheelset_mj.config.params import load_params
 from wheelset_mj.config.scenario import (
     VALID_CREEP_MODELS,
@@ -37,15 +38,6 @@ EXIT_CODES = {
     RunStatus.SLIDING: 6,  # a wheel in gross sliding (axle or roller torque beyond adhesion)
     RunStatus.INTERRUPTED: 130,  # 128 + signal: 130 SIGINT (and stop()), 143 SIGTERM, 129 SIGHUP
 }
-EXIT_CODES_HELP = """exit codes (simulate):
-  0    the run completed
-  2    bad input: one line 'wheelset-mj: error: ...' names the field and the fix
-  3    the run diverged (non-finite or runaway state, or a MuJoCo instability warning)
-  4    the wheelset derailed
-  5    an output could not be written (disk full, ...): the run was stopped as 'failed'
-  6    a wheel slid (gross sliding: axle or roller torque beyond the adhesion limit)
-  130  interrupted by SIGINT (Ctrl-C); 143 by SIGTERM, 129 by SIGHUP
-  files written up to the stop are complete and readable in every case"""
 
 
 def register(sub: Any, parent: argparse.ArgumentParser) -> None:
@@ -58,7 +50,11 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         epilog=EXIT_CODES_HELP,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("scenario", nargs="?", help="scenario TOML file (see scenarios/)")
+    p.add_argument(
+        "scenario",
+        nargs="?",
+        help="a scenario TOML file or a shipped scenario's name (wheelset-mj params --list)",
+    )
     p.add_argument("--speed", type=_speed_arg, help="V: m/s or with a unit (30, 30m/s, 250km/h)")
     p.add_argument("--duration", type=float, help="simulated time [s]")
     p.add_argument("--initial-lateral", type=float, help="v(0) [m]")
@@ -227,6 +223,26 @@ def summary(result: Any, paths: dict[str, str]) -> dict[str, Any]:
     }
 
 
+def versioned(payload: dict[str, Any], result: Any, params: Any) -> dict[str, Any]:
+    """``payload`` under its schema name (``wheelset_mj.output.json_schema``), with the unit of
+    every key, the parameter set's name and content hash, and the ``wheels`` block (per wheel
+    label its mean normal force [N])."""
+    from wheelset_mj.output.json_schema import SIMULATE_SCHEMA, SIMULATE_UNITS, params_provenance
+
+    normal = result.wheels["normal_force"]
+    wheels = {
+        label: {"normal_force_mean": float(np.mean(normal[:, k])) if normal.size else None}
+        for k, label in enumerate(result.wheel_labels)
+    }
+    return {
+        "schema": SIMULATE_SCHEMA,
+        **payload,
+        "params": params_provenance(params),
+        "wheels": wheels,
+        "units": dict(SIMULATE_UNITS),
+    }
+
+
 def vehicle_summary(metadata: dict[str, Any]) -> dict[str, float]:
     """With ``--vehicle-mass-per-axle``: ``vehicle_speed_start`` / ``_end`` [m/s] and
     ``vehicle_impulse`` [N s] (sum of the wheels' longitudinal contact forces x dt over the
@@ -277,14 +293,17 @@ def exit_code(status: RunStatus, stop_signal: int | None = None) -> int:
 
 def check_output_path(path: Path, option: str, force: bool) -> Path:
     """Refuse an output that exists (without ``--force``), is a folder, or cannot be created;
-    probe it by creating it (and its folder), removing the probe if the file was new."""
+    probe it by creating it (and its folder, with a line on stderr saying so), removing the
+    probe if the file was new."""
     if path.is_dir():
         raise ScenarioError(f"{option} {path}: is a folder; pass a file path")
     existed = path.exists()
     if existed and not force:
         raise ScenarioError(f"{option} {path}: the file exists; pass --force to overwrite it")
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
+        if not path.parent.exists():
+            path.parent.mkdir(parents=True)
+            print(f"wheelset-mj: created folder {path.parent} for {option}", file=sys.stderr)
         with open(path, "ab"):
             pass
     except OSError as exc:
@@ -410,7 +429,7 @@ def _run(args: argparse.Namespace) -> int:
             )
         finally:
             close_progress()
-        payload = summary(result, paths)
+        payload = versioned(summary(result, paths), result, params)
         payload.update(_indices_summary(sim, result, params, scenario.flange))
         if args.json:
             print(dump_json(payload))

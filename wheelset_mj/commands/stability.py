@@ -27,10 +27,11 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--kinematics",
         choices=["paper", "exact", "knife-edge"],
-        default="paper",
-        help="contact kinematics filling the linear model (default: paper); knife-edge (the "
-        "Cooperrider benchmark's conical wheels on knife-edge rails) has no closed form: it "
-        "linearises the vehicle's MuJoCo model, the single wheelset's too",
+        default="exact",
+        help="contact kinematics filling the linear model: exact (the default, as in every "
+        "command), the paper's closed forms (on rollers they overstate the longitudinal "
+        "creepage factor), or knife-edge (the Cooperrider benchmark's conical wheels on "
+        "knife-edge rails: no closed form, it linearises the MuJoCo model)",
     )
     p.add_argument(
         "--model",
@@ -139,7 +140,7 @@ def _run_profiles(args: argparse.Namespace, params: Any, speeds: Any) -> int:
     from wheelset_mj.errors import ScenarioError
 
     for option, given in (
-        ("--model numerical", args.model == "numerical"),
+        ("--linear-model numerical", args.model == "numerical"),
         ("--creepage-factor", args.creepage_factor is not None),
         ("--contact-frame track", args.contact_frame != "wheelset"),
         ("--plot", args.plot is not None),
@@ -147,7 +148,7 @@ def _run_profiles(args: argparse.Namespace, params: Any, speeds: Any) -> int:
         if given:
             raise ScenarioError(
                 f"{option} does not apply to a [profiles] parameter set ({params.source}): "
-                "drop it (use --model full-order or closed-form)"
+                "drop it (use --linear-model full-order or closed-form)"
             )
     method = (
         LinearMethod.EQUIVALENT_CONICITY if args.model == "closed-form" else LinearMethod.ANY_MODEL

@@ -240,6 +240,7 @@ def make_report(
             progress,
         )
         step()
+    report.sections.insert(1, sections.summary(report.numbers))  # the answer first
     path = out / "report.md"
     path.write_text(report.markdown())
     reused = f", {len(studies.hits)} studies reused" if studies.hits else ""
