@@ -6,10 +6,12 @@ constant rate. The unknowns are the positions of every non-spin joint and the ra
 spin joint (their angles do not matter: the wheels are bodies of revolution); the residual is
 MuJoCo's forward acceleration ``qacc`` of every dof (``mj_forward`` with the contact kernel
 installed). Newton's method with a forward-difference Jacobian (steps 1e-7 m or rad, 1e-6
-rad/s; a singular direction, such as a free wheelset's longitudinal position, takes the
-least-squares step), each step capped at 1 mm (or mrad) and halved until |qacc| falls, from
-the simulation's current state; it stops when the step is below ``tol``. The state found is
-left in ``sim.data`` with the contact records evaluated at it.
+rad/s; a singular direction takes the least-squares step), each step capped at 1 mm (or mrad)
+and halved until |qacc| falls, from the simulation's current state; it stops when the step is
+below ``tol`` and fails when the largest |qacc| left is then above ``accel_tol`` [m/s^2 or
+rad/s^2] (a stalled search, not a steady state). The state found is left in ``sim.data``
+with the contact records evaluated at it. A free wheelset has no longitudinal steady state
+(its curving resistance decelerates it): keep a longitudinal restraint.
 """
 
 from __future__ import annotations
@@ -56,6 +58,7 @@ def steady_state(
     tol: float = 1e-11,
     max_iterations: int = 40,
     rate_dofs: list[int] | None = None,
+    accel_tol: float = 1e-6,
 ) -> SteadyState:
     """Newton's steady state of ``sim`` (a ``Simulation``) from its current state (module
     docstring); ``rate_dofs``: dofs whose rate (not position) is unknown, default every joint
@@ -103,7 +106,13 @@ def steady_state(
             r = r_new
             if np.max(np.abs(dx)) < tol:
                 r = residual(x)
-                return SteadyState(data.qpos.copy(), data.qvel.copy(), float(np.max(np.abs(r))), it)
+                left = float(np.max(np.abs(r)))
+                if left > accel_tol:
+                    raise NumericalError(
+                        f"steady_state: Newton stalled with |qacc| = {left:.3g} (> {accel_tol:g}); "
+                        "start it from a settled run"
+                    )
+                return SteadyState(data.qpos.copy(), data.qvel.copy(), left, it)
     raise NumericalError(
         f"steady_state: Newton did not converge in {max_iterations} iterations "
         f"(last step {np.max(np.abs(dx)):.3g}); start it from a settled run"
