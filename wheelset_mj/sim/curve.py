@@ -20,6 +20,10 @@ contact, and how each part reaches the model:
   drives give with no speed error; ``speed_error`` adds a relative error to the left roller's
   speed only, ``docs/CURVES.md``), and the cant deficiency's lateral force ``m a_nc`` on every
   body (``opt.gravity`` lateral, vertical ``g``: the rig is not canted and does not turn).
+  On a driven rig (rollers on hinges, ``[rig] drive = "independent"``) the speed difference
+  is each roller's speed-loop set point instead, ``-V / r_r (1 - sigma a0 / R)``, reached
+  through the loop with its own dynamics; a common shaft cannot carry it (refused). Apply the
+  curve after ``Simulation.reset`` (which restores the nominal set points).
 
 Nothing is written without a curve, so a straight run is the model as built.
 """
@@ -32,14 +36,26 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from contact_plugin import ContactParam, pair_contact
+from contact_plugin import ContactParam, DriveSlot, drive_slots, pair_contact, set_drive_speed
 from wheelset_mj.errors import ScenarioError
+from wheelset_mj.models.rig import roller_speed_ref
+from wheelset_mj.track.alignment import Alignment, Hand
 from wheelset_mj.track.steady_curve import SteadyCurve
 
 if TYPE_CHECKING:
     from wheelset_mj.sim.simulation import Simulation
 
-__all__ = ["CurvePair", "Emulation", "apply_curve", "curve_pairs", "clear_curve"]
+__all__ = [
+    "AlignmentObserver",
+    "CurveObserver",
+    "CurvePair",
+    "curve_at",
+    "Emulation",
+    "apply_curve",
+    "clear_curve",
+    "curve_pairs",
+    "roller_rates",
+]
 
 
 class Emulation(Enum):
@@ -86,7 +102,7 @@ def apply_curve(
     """Write ``curve`` (or a rig's emulation of it) into ``sim.model`` (module docstring);
     ``speed_error`` [-]: relative error of the left roller's surface speed (rig only)."""
     mode = Emulation(emulation)
-    speed = float(sim.speed)  # noqa: B009
+    speed = float(sim.current_speed)
     if abs(speed - curve.speed) > 1e-9 * curve.speed:
         raise ScenarioError(
             f"curve speed = {curve.speed:g} m/s differs from the simulation's {speed:g} m/s; "
@@ -99,12 +115,57 @@ def apply_curve(
     if mode is Emulation.RIG:
         gravity = np.array([0.0, gravity[1], -curve.gravity])
     model.opt.gravity[:] = gravity
+    pairs = curve_pairs(sim)
+    away = [p.x for p in pairs if abs(p.x) > 1e-9]
+    if mode is Emulation.TRACK and away:
+        raise ScenarioError(
+            f"curve on track: a wheelset at x = {away[0]:g} m from the vehicle's reference "
+            "needs the track's local yaw x/R under it (not in this build); run the single "
+            "wheelset on track, or the vehicle on the rig"
+        )
     omega = curve.yaw_rate
-    for pair in curve_pairs(sim):
+    driven = mode is Emulation.RIG and sim.rig is not None
+    for pair in pairs:
         frame = pair.sigma * omega * pair.a0
         if mode is Emulation.RIG and pair.sigma > 0.0:
-            frame -= speed_error * speed  # the left roller's surface runs at -V (1 + error) ...
-        pair_contact(model, pair.index)[ContactParam.FRAME_SPEED] = frame
+            frame -= speed_error * speed  # the left roller's surface at -V (1 + error) ...
+        pair_contact(model, pair.index)[ContactParam.FRAME_SPEED] = 0.0 if driven else frame
+    if driven:
+        _drive_speed_difference(sim, curve, pairs, speed_error)
+
+
+def _drive_speed_difference(
+    sim: Simulation, curve: SteadyCurve, pairs: tuple[CurvePair, ...], speed_error: float
+) -> None:
+    """The driven rig's speed loops set to ``w_nom (1 - sigma a0 / R)`` per roller (the left
+    one times ``1 + speed_error``), each roller started at its set point."""
+    rig = sim.rig
+    assert rig is not None
+    layout = rig.layout
+    shafts = [layout.shaft_of_side[p.index] for p in pairs]
+    if layout.n_drives == 0 or len(set(shafts)) < len(shafts):
+        raise ScenarioError(
+            f"rig.drive = {layout.drive.value}: a roller speed difference needs one driven "
+            'shaft per roller; give rig.drive = "independent"'
+        )
+    nominal = roller_speed_ref(sim.params, sim.speed)
+    for pair, shaft in zip(pairs, shafts, strict=True):
+        w = nominal * (1.0 - pair.sigma * pair.a0 * curve.curvature)
+        if pair.sigma > 0.0:
+            w *= 1.0 + speed_error
+        set_drive_speed(sim.model, sim.data, shaft, w)
+        sim.data.qvel[layout.dof[shaft]] = w
+
+
+def roller_rates(sim: Simulation) -> dict[int, float]:
+    """Each driven roller's dof and its loop's set point [rad/s] (a steady state's rate)."""
+    if sim.rig is None:
+        return {}
+    layout = sim.rig.layout
+    return {
+        int(dof): float(drive_slots(sim.model, k)[DriveSlot.SPEED_REF])
+        for k, dof in enumerate(layout.dof[: layout.n_drives])
+    }
 
 
 def clear_curve(sim: Simulation, gravity: float) -> None:
@@ -113,3 +174,70 @@ def clear_curve(sim: Simulation, gravity: float) -> None:
     model.opt.gravity[:] = [0.0, 0.0, -gravity]
     for pair in curve_pairs(sim):
         pair_contact(model, pair.index)[ContactParam.FRAME_SPEED] = 0.0
+
+
+class CurveObserver:
+    """A ``RunObserver`` that writes a constant ``curve`` at the start of a run (after its
+    reset, which restores a driven rig's nominal set points)."""
+
+    def __init__(
+        self,
+        curve: SteadyCurve,
+        emulation: Emulation | str = Emulation.TRACK,
+        speed_error: float = 0.0,
+    ) -> None:
+        self.curve, self.emulation, self.speed_error = curve, Emulation(emulation), speed_error
+
+    def start(self, sim: Simulation) -> None:
+        apply_curve(sim, self.curve, self.emulation, self.speed_error)
+
+    def sample(self, sim: Simulation, index: int) -> None:
+        return None
+
+    def finish(self, sim: Simulation, result: object) -> None:
+        return None
+
+
+def curve_at(alignment: Alignment, distance: float, speed: float, gravity: float) -> SteadyCurve:
+    """The constant curve that matches ``alignment`` at ``distance`` [m]: its curvature and
+    cant there, at ``speed`` [m/s] (a tangent is a curve of radius 1e12 m, no cant)."""
+    k = float(alignment.curvature(distance))
+    h = abs(float(alignment.cant(distance)))
+    hand = Hand.LEFT if k >= 0.0 else Hand.RIGHT
+    radius = 1.0 / abs(k) if abs(k) > 1e-12 else 1e12
+    return SteadyCurve(radius, h, speed, hand, alignment.track_spacing, gravity)
+
+
+class AlignmentObserver:
+    """A ``RunObserver`` that runs the vehicle along ``alignment`` from ``start_distance``
+    [m] at the simulation's speed: at every kept sample the curve at the distance travelled
+    (``curve_at``) is written (``apply_curve``), so curvature and cant follow the transitions
+    in steps of one sample interval. The frame's roll rate in a cant ramp and the curvature
+    rate's own effects are left out (``docs/CURVES.md``)."""
+
+    def __init__(
+        self,
+        alignment: Alignment,
+        emulation: Emulation | str = Emulation.TRACK,
+        start_distance: float = 0.0,
+    ) -> None:
+        self.alignment, self.emulation = alignment, Emulation(emulation)
+        self.start_distance = float(start_distance)
+        self.distances: list[float] = []
+
+    def _write(self, sim: Simulation) -> None:
+        s = self.start_distance + sim.current_speed * float(sim.data.time)
+        self.distances.append(s)
+        g = sim.params.load.gravity
+        apply_curve(sim, curve_at(self.alignment, s, sim.current_speed, g), self.emulation)
+
+    def start(self, sim: Simulation) -> None:
+        self.distances = []
+        self._write(sim)
+
+    def sample(self, sim: Simulation, index: int) -> None:
+        if index > 0:
+            self._write(sim)
+
+    def finish(self, sim: Simulation, result: object) -> None:
+        return None

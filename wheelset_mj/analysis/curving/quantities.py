@@ -5,7 +5,8 @@ Conventions (EN 14363's names; project frame x forward, y left, z up; wheel 0 ri
 * ``lateral`` v [m]: the wheelset centre's offset from its nominal centre (the track centre
   line at the wheelset), > 0 to the left;
 * ``angle_of_attack`` [rad]: the wheelset's yaw relative to the local track tangent,
-  ``psi - x_i / R`` (signed curvature), > 0 nose to the left;
+  ``psi - x_i / R`` (signed curvature), > 0 nose to the left (on a rig whose roller
+  pairs do not yaw: ``psi``);
 * ``Y`` [N]: the lateral force of wheel on rail, > 0 towards the curve's outside (on straight
   track, towards -y): ``sign * F_y`` with ``F_y`` the contact force on the wheel along the
   track's y; the dicone's flange spring (a force at the wheelset centre, ``forces.flange_force``)
@@ -75,14 +76,18 @@ def _wheelsets(sim: Simulation) -> list[tuple[str, int, int, int, tuple[int, int
     ]
 
 
-def curving_quantities(sim: Simulation, curve: SteadyCurve | None) -> list[WheelsetQuantities]:
+def curving_quantities(
+    sim: Simulation, curve: SteadyCurve | None, rig: bool = False
+) -> list[WheelsetQuantities]:
     """The module docstring's quantities of every wheelset of ``sim`` (a ``Simulation``) at
-    its current state (contact records as last evaluated); ``curve`` None: straight track."""
+    its current state (contact records as last evaluated); ``curve`` None: straight track;
+    ``rig``: the supports are roller pairs that do not yaw, so the angle of attack is the
+    wheelset's yaw itself."""
     model = sim.model
     data = sim.data
     records = pair_records(data)
     sign = 1.0 if curve is None else curve.sign
-    k = 0.0 if curve is None else curve.curvature
+    k = 0.0 if curve is None or rig else curve.curvature
     xs = {p.index: p.x for p in curve_pairs(sim)}
     out = []
     for name, body, lat_q, yaw_q, pairs in _wheelsets(sim):

@@ -23,6 +23,7 @@ import mujoco
 import numpy as np
 
 from wheelset_mj.errors import NumericalError
+from wheelset_mj.sim.curve import roller_rates
 
 if TYPE_CHECKING:
     from wheelset_mj.sim.simulation import Simulation
@@ -59,13 +60,17 @@ def steady_state(
     max_iterations: int = 40,
     rate_dofs: list[int] | None = None,
     accel_tol: float = 1e-6,
+    fixed_rates: dict[int, float] | None = None,
 ) -> SteadyState:
     """Newton's steady state of ``sim`` (a ``Simulation``) from its current state (module
     docstring); ``rate_dofs``: dofs whose rate (not position) is unknown, default every joint
-    named ``spin``. Raises ``NumericalError`` when it does not converge."""
+    named ``spin``; ``fixed_rates``: dofs held at a given rate with their position unknown
+    (a driven roller at its speed loop's set point, ``sim.curve.roller_rates``, the default).
+    Raises ``NumericalError`` when it does not converge."""
     model: mujoco.MjModel = sim.model
     data: mujoco.MjData = sim.data
     rates = spin_dofs(model) if rate_dofs is None else list(rate_dofs)
+    held = roller_rates(sim) if fixed_rates is None else dict(fixed_rates)
     if model.nq != model.nv:
         raise NumericalError("steady_state: a model with ball or free joints is not supported")
     positions = [i for i in range(model.nv) if i not in rates]
@@ -77,6 +82,8 @@ def steady_state(
     def residual(z: np.ndarray) -> np.ndarray:
         data.qpos[:] = qpos0
         data.qvel[:] = 0.0
+        for dof, rate in held.items():
+            data.qvel[dof] = rate
         data.qpos[positions] = z[:n_pos]
         data.qvel[rates] = z[n_pos:]
         mujoco.mj_forward(model, data)

@@ -15,7 +15,8 @@ from wheelset_mj.analysis.curving.quantities import curving_quantities
 from wheelset_mj.analysis.curving.steady_state import steady_state
 from wheelset_mj.config.params import Params, load_params
 from wheelset_mj.dofs import Dof
-from wheelset_mj.sim.curve import apply_curve, clear_curve
+from wheelset_mj.errors import ScenarioError
+from wheelset_mj.sim.curve import CurveObserver, apply_curve, clear_curve
 from wheelset_mj.sim.simulation import Simulation
 from wheelset_mj.track.steady_curve import SteadyCurve
 
@@ -114,3 +115,22 @@ def test_straight_track_unchanged_after_a_curve_is_cleared() -> None:
     other.reset(initial_lateral=1e-3)
     b = other.run(duration=0.2)
     assert np.array_equal(a.lateral, b.lateral) and np.array_equal(a.yaw, b.yaw)
+
+
+def test_driven_rig_carries_the_speed_difference_through_its_loops() -> None:
+    """Independent drives (PI speed loops, no steady speed error) reach the ideal rig's
+    steady state: offset and creepages within 1e-4 relative; a common shaft is refused."""
+    curve = SteadyCurve.from_cant_deficiency(1600.0, 0.1, 0.1)
+    ideal = load_params("paper_dicone").with_support("rollers")
+    driven = load_params("paper_dicone_driven").with_overrides(['rig.drive="independent"'])
+    out = []
+    for p in (ideal, driven):
+        sim = Simulation(p, curve.speed)
+        sim.run(duration=3.0, observers=(CurveObserver(curve, "rig"),))
+        state = steady_state(sim)
+        out.append((state.qpos[Dof.LATERAL], pair_records(sim.data)[:, WheelOut.VX].copy()))
+    assert out[1][0] == pytest.approx(out[0][0], rel=1e-4)
+    assert np.allclose(out[1][1], out[0][1], rtol=1e-4, atol=0)
+    shaft = Simulation(load_params("paper_dicone_driven"), curve.speed)
+    with pytest.raises(ScenarioError, match="rig.drive"):
+        apply_curve(shaft, curve, "rig")

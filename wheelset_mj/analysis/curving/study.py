@@ -1,0 +1,117 @@
+"""A vehicle's steady state in a constant curve on track, and a rig's emulation of it.
+
+``curve_study`` builds the simulation, writes the curve (``wheelset_mj.sim.curve``), lets the
+vehicle settle for ``settle`` seconds, finds the steady state by Newton
+(``steady_state``) and reports the curving quantities of every wheelset
+(``quantities``); for the single wheelset also the linear closed form
+(``closed_form.quasi_static_wheelset``). ``emulation_error`` runs the same curve on track and
+on the rig and gives each quantity's largest difference relative to the track's largest
+magnitude.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from wheelset_mj.analysis.curving.closed_form import quasi_static_wheelset
+from wheelset_mj.analysis.curving.quantities import WheelsetQuantities, curving_quantities
+from wheelset_mj.analysis.curving.steady_state import steady_state
+from wheelset_mj.config.params import Params, SupportKind
+from wheelset_mj.sim.curve import CurveObserver, Emulation, apply_curve
+from wheelset_mj.track.steady_curve import SteadyCurve
+
+__all__ = ["COMPARED", "CurveResult", "curve_study", "emulation_error"]
+
+# the quantities an emulation is judged by: creepages, creep forces, normal load
+COMPARED = ("creepage_x", "creepage_y", "spin", "tx", "ty", "mz", "q", "y")
+
+
+@dataclass(frozen=True)
+class CurveResult:
+    """One steady state: the curve, the support, the wheelsets' quantities, Newton's
+    iterations and residual, and the closed form of a single wheelset (else None)."""
+
+    curve: SteadyCurve
+    support: str
+    wheelsets: list[WheelsetQuantities]
+    iterations: int
+    residual: float
+    closed_form: dict[str, float] | None
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready (SI units)."""
+        c = self.curve
+        return {
+            "radius": c.radius,
+            "cant": c.cant,
+            "speed": c.speed,
+            "hand": c.hand.value,
+            "cant_deficiency": c.cant_deficiency,
+            "uncompensated_acceleration": c.uncompensated_acceleration,
+            "yaw_rate": c.yaw_rate,
+            "support": self.support,
+            "newton_iterations": self.iterations,
+            "newton_residual": self.residual,
+            "wheelsets": [w.as_dict() for w in self.wheelsets],
+            "closed_form": self.closed_form,
+        }
+
+
+def curve_study(
+    params: Params,
+    curve: SteadyCurve,
+    vehicle: Any = None,
+    settle: float = 3.0,
+    speed_error: float = 0.0,
+) -> CurveResult:
+    """The steady state of ``vehicle`` (None: the single wheelset of ``params``) in ``curve``
+    on ``params``'s support: on track the curve itself, on rollers its emulation (module
+    docstring of ``wheelset_mj.sim.curve``); ``settle`` [s] of simulation before Newton."""
+    from wheelset_mj.sim.simulation import Simulation
+
+    rig = params.support.kind is SupportKind.ROLLERS
+    sim = Simulation(params, curve.speed, vehicle=vehicle)
+    mode = Emulation.RIG if rig else Emulation.TRACK
+    apply_curve(sim, curve, mode, speed_error)
+    if settle > 0.0:
+        sim.run(duration=settle, observers=(CurveObserver(curve, mode, speed_error),))
+    state = steady_state(sim)
+    closed = None
+    if sim.fleet is None and not rig:
+        q = quasi_static_wheelset(params, curve)
+        closed = {"lateral": q.lateral, "angle_of_attack": q.yaw}
+    return CurveResult(
+        curve,
+        "rollers" if rig else "track",
+        curving_quantities(sim, curve, rig),
+        state.iterations,
+        state.residual,
+        closed,
+    )
+
+
+def emulation_error(track: CurveResult, rig: CurveResult) -> dict[str, float]:
+    """Per quantity of ``COMPARED`` (and lateral, angle of attack) the largest difference over
+    the wheels of every wheelset, relative to the track's largest magnitude [-]."""
+    out: dict[str, float] = {}
+    names = (*COMPARED, "lateral", "angle_of_attack")
+    for name in names:
+        t = np.concatenate([np.atleast_1d(getattr(w, name)) for w in track.wheelsets])
+        r = np.concatenate([np.atleast_1d(getattr(w, name)) for w in rig.wheelsets])
+        scale = float(np.max(np.abs(t)))
+        out[name] = float(np.max(np.abs(r - t)) / scale) if scale > 0.0 else 0.0
+    return out
+
+
+def rig_params(params: Params, roller_radius: float | None = None) -> Params:
+    """``params`` on rollers (of ``roller_radius`` [m], default the set's)."""
+    rig = params.with_support("rollers")
+    if roller_radius is None:
+        return rig
+    return dataclasses.replace(
+        rig, support=dataclasses.replace(rig.support, roller_radius=float(roller_radius))
+    )
