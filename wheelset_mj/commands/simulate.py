@@ -397,6 +397,8 @@ def _run(args: argparse.Namespace) -> int:
         if "rrd" in targets:
             recorder = _recorder(sim, targets["rrd"], args.serve)
             observers.append(recorder)
+        if scenario.curve:
+            observers.append(_curve_observer(sim, scenario.curve))
         progress, close_progress = _progress_bar(scenario.duration)
         try:
             result = sim.run(
@@ -434,6 +436,23 @@ def _run(args: argparse.Namespace) -> int:
         if recorder is not None:
             recorder.close()
     return exit_code(result.status, sim.stop_signal)
+
+
+def _curve_observer(sim: Any, table: dict[str, Any]) -> Any:
+    """The scenario's ``[curve]`` as a run observer (``wheelset_mj.sim.curve``): on track the
+    curve, on rollers the rig's emulation of it."""
+    from wheelset_mj.config.params import SupportKind
+    from wheelset_mj.sim.curve import AlignmentObserver
+    from wheelset_mj.track.alignment import alignment_from_table, check_transition
+
+    alignment = alignment_from_table(table)
+    transition = float(table.get("transition", 0.0))
+    if sim.fleet is not None and transition > 0.0:
+        xs = [w.origin[0] for w in sim.fleet.built.wheelsets]
+        check_transition(transition, max(xs) - min(xs))
+    rig = sim.params.support.kind is SupportKind.ROLLERS
+    start = float(table.get("start_distance", 0.0))
+    return AlignmentObserver(alignment, "rig" if rig else "track", start)
 
 
 def _recorder(sim: Any, path: Path, serve: bool) -> Any:

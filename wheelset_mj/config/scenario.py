@@ -20,6 +20,15 @@ A scenario holds what a run needs beyond the parameter set (all keys optional)::
     [outputs]
     rrd = "run.rrd"                               # recording (relative to the working directory)
     csv = "run.csv"
+    [curve]                                       # a curve along the run (docs/CURVES.md):
+    radius = 600.0                                # R [m]
+    cant = 0.1                                    # h [m], 0..0.2
+    curve_length = 100.0                          # constant-radius length [m]
+    transition = 60.0                             # each clothoid with its cant ramp [m]
+    tangent = 20.0                                # straight before and after [m]
+    hand = "left"                                 # "left" | "right"
+    reverse = false                               # true: a reverse curve
+    start_distance = 0.0                          # where along it the run starts [m]
 
 An unknown key is a ``ScenarioError`` that names it and lists the valid ones.
 
@@ -73,6 +82,7 @@ class Scenario:
     flange: bool = True
     fastsim_grid: tuple[int, int] = (20, 20)
     outputs: dict[str, str] = field(default_factory=dict)
+    curve: dict[str, Any] = field(default_factory=dict)
 
     def run_config(self) -> RunConfig:
         """The run's settings as the shared record (``wheelset_mj.config.run``)."""
@@ -97,6 +107,37 @@ class Scenario:
 
 _KEYS = tuple(f.name for f in fields(Scenario))
 _OUTPUT_KEYS = ("rrd", "csv")
+CURVE_KEYS = (
+    "radius", "cant", "curve_length", "transition", "tangent", "hand", "reverse",
+    "start_distance",
+)  # fmt: skip
+
+
+def _curve_table(table: Any) -> dict[str, Any]:
+    """The ``[curve]`` table checked for its keys and types (the geometry's own limits are
+    checked where the alignment is built, ``wheelset_mj.track.alignment``)."""
+    if not isinstance(table, dict):
+        raise ScenarioError("scenario key 'curve' must be a table (see the module docstring)")
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        if key not in CURVE_KEYS:
+            raise ScenarioError(
+                f"unknown scenario key 'curve.{key}'; valid keys in [curve]: "
+                f"{', '.join(CURVE_KEYS)}"
+            )
+        if key == "hand":
+            out[key] = _choice("curve.hand", value, ("left", "right"))
+        elif key == "reverse":
+            if not isinstance(value, bool):
+                raise ScenarioError(
+                    f"scenario key 'curve.reverse' must be true or false, got {value!r}"
+                )
+            out[key] = value
+        else:
+            out[key] = _number(f"curve.{key}", value, positive=key in ("radius", "curve_length"))
+    if table and "radius" not in out:
+        raise ScenarioError("scenario key 'curve.radius' is missing; give the curve's radius [m]")
+    return out
 
 
 def _number(name: str, value: Any, *, positive: bool = False, magnitude: float = math.inf) -> float:
@@ -172,6 +213,7 @@ def validate_scenario(s: Scenario) -> Scenario:
         sample_rate=_number("sample_rate", s.sample_rate, positive=True, magnitude=MAX_SAMPLE_RATE),
         fastsim_grid=(int(grid[0]), int(grid[1])),
         outputs={k: str(v) for k, v in s.outputs.items()},
+        curve=_curve_table(s.curve),
     )
 
 

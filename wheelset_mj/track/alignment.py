@@ -43,6 +43,7 @@ __all__ = [
     "MAX_CANT",
     "STANDARD_TRACK_SPACING",
     "Alignment",
+    "alignment_from_table",
     "Hand",
     "Segment",
     "check_cant",
@@ -286,3 +287,25 @@ def reverse_curve_alignment(
         (tangent, 0.0, 0.0, 0.0, 0.0),
     ]
     return Alignment(tuple(Segment(*p) for p in pieces if p[0] > 0.0), track_spacing)
+
+
+def alignment_from_table(table: dict[str, object]) -> Alignment:
+    """The alignment of a scenario's ``[curve]`` table (``wheelset_mj.config.scenario``):
+    ``curve_alignment`` or, with ``reverse = true``, ``reverse_curve_alignment``; defaults:
+    cant 0, curve_length 100 m, transition 0 m (50 m for a reverse curve), tangent 20 m, left."""
+
+    def number(key: str, default: float) -> float:
+        value = table.get(key, default)
+        assert isinstance(value, int | float)
+        return float(value)
+
+    reverse = bool(table.get("reverse", False))
+    build = reverse_curve_alignment if reverse else curve_alignment
+    return build(
+        number("radius", math.nan),
+        number("cant", 0.0),
+        number("curve_length", 100.0),
+        number("transition", 50.0 if reverse else 0.0),
+        number("tangent", 20.0),
+        Hand(str(table.get("hand", "left"))),
+    )

@@ -39,3 +39,39 @@ def test_bad_curve_settings_are_one_line() -> None:
         with pytest.raises(ScenarioError) as info:
             call()
         assert "\n" not in str(info.value)
+
+
+@pytest.mark.slow
+def test_run_through_transition_curve_transition() -> None:
+    """1600 m, 110 mm, 45 m/s: along the constant radius the wheelset sits within 1 % of the
+    constant curve's steady state (Newton), and back on the tangent it returns to the centre."""
+    from wheelset_mj.analysis.curving.steady_state import steady_state
+    from wheelset_mj.dofs import Dof
+    from wheelset_mj.sim.curve import AlignmentObserver, CurveObserver
+    from wheelset_mj.track.alignment import curve_alignment
+
+    params = load_params("paper_dicone")
+    track = curve_alignment(1600.0, 0.11, 90.0, 60.0, tangent=20.0)
+    sim = Simulation(params, 45.0)
+    result = sim.run(5.5, sample_rate=500.0, observers=(AlignmentObserver(track),))
+    s = 45.0 * result.time
+    plateau = result.lateral[(s > 120.0) & (s < 165.0)]
+    steady = Simulation(params, 45.0)
+    steady.run(3.0, observers=(CurveObserver(SteadyCurve(1600.0, 0.11, 45.0)),))
+    reference = steady_state(steady).qpos[Dof.LATERAL]
+    assert np.all(np.abs(plateau / reference - 1.0) < 0.01)
+    assert abs(result.lateral[-1]) < 0.02 * abs(reference)
+
+
+def test_scenario_curve_table() -> None:
+    """A scenario's [curve] table: keys checked, the alignment built from it."""
+    from wheelset_mj.config.scenario import scenario_from_dict
+    from wheelset_mj.track.alignment import alignment_from_table
+
+    s = scenario_from_dict({"curve": {"radius": 800.0, "cant": 0.1, "transition": 40.0}})
+    track = alignment_from_table(s.curve)
+    assert track.curvature(20.0 + 40.0 + 1.0) == pytest.approx(1 / 800.0, rel=1e-14)
+    for bad in ({"radius": 800.0, "speed": 3.0}, {"cant": 0.1}, {"radius": 800.0, "hand": "up"}):
+        with pytest.raises(ScenarioError) as info:
+            scenario_from_dict({"curve": bad})
+        assert "\n" not in str(info.value) and "curve" in str(info.value)
