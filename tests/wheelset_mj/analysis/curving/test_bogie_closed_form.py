@@ -1,0 +1,75 @@
+"""The bogie's linear steady curving against the MuJoCo bogie on a rig emulating the curve."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from wheelset_mj.analysis.curving.bogie_closed_form import quasi_static_bogie
+from wheelset_mj.analysis.curving.steady_state import steady_state
+from wheelset_mj.analysis.curving.study import rig_params
+from wheelset_mj.config.params import load_params
+from wheelset_mj.dofs import Dof
+from wheelset_mj.errors import ParameterError
+from wheelset_mj.sim.curve import CurveObserver
+from wheelset_mj.sim.simulation import Simulation
+from wheelset_mj.track.steady_curve import SteadyCurve
+from wheelset_mj.vehicles.data import load_vehicle
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("radius", "deficiency", "roller"), [(1600.0, 0.1, 1e4), (3000.0, 0.0, 0.6)]
+)
+def test_bogie_on_the_rig_against_the_closed_form(
+    radius: float, deficiency: float, roller: float
+) -> None:
+    """The Cooperrider bogie on a rig (roller pairs not yawed) emulating a curve with 110 mm
+    cant: frame and wheelset offsets within 2 % of the largest, yaws within 2 % of b / R."""
+    vehicle = load_vehicle("bogie")
+    params = rig_params(load_params("cooperrider_bogie"), roller)
+    curve = SteadyCurve.from_cant_deficiency(radius, 0.11, deficiency)
+    reference = quasi_static_bogie(
+        params, vehicle, curve, support_yaw=False, spin=False, normal_gravity=9.81
+    )
+    sim = Simulation(params, curve.speed, vehicle=vehicle, check_rollers=False)
+    sim.run(3.0, observers=(CurveObserver(curve, "rig"),))
+    state = steady_state(sim)
+    joint = {
+        n: int(sim.model.jnt_qposadr[mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_JOINT, n)])
+        for n in ("frame/lateral", "frame/yaw", "frame/roll")
+    }
+    wheelsets = sim.fleet.built.wheelsets  # type: ignore[union-attr]
+    lateral = np.array(
+        [state.qpos[joint["frame/lateral"]]] + [state.qpos[w.qpos[Dof.LATERAL]] for w in wheelsets]
+    )
+    expected = np.concatenate([[reference.frame[0]], reference.lateral])
+    assert np.max(np.abs(lateral - expected)) < 0.02 * np.max(np.abs(expected))
+    radial = 1.074 / radius
+    yaws = np.array(
+        [state.qpos[joint["frame/yaw"]]] + [state.qpos[w.qpos[Dof.YAW]] for w in wheelsets]
+    )
+    assert (
+        np.max(np.abs(yaws - np.concatenate([[reference.frame[1]], reference.yaw]))) < 0.02 * radial
+    )
+    assert state.qpos[joint["frame/roll"]] == pytest.approx(reference.frame[2], rel=0.02)
+
+
+def test_bogie_on_track_steers_towards_radial() -> None:
+    """On track the closed form's angles of attack lie between the rigid bogie's -+b/R and
+    radial (0): the leading wheelset's nose outwards, the trailing one's inwards."""
+    vehicle = load_vehicle("bogie")
+    params = load_params("cooperrider_bogie")
+    curve = SteadyCurve.from_cant_deficiency(1600.0, 0.11, 0.0)
+    q = quasi_static_bogie(params, vehicle, curve)
+    radial = 1.074 / 1600.0
+    assert -radial < q.angle_of_attack[0] < 0.0 < q.angle_of_attack[1] < radial
+
+
+def test_bogie_closed_form_refuses_other_vehicles() -> None:
+    with pytest.raises(ParameterError) as info:
+        quasi_static_bogie(
+            load_params("cooperrider_bogie"), load_vehicle("car"), SteadyCurve(1600.0, 0.1, 30.0)
+        )
+    assert "\n" not in str(info.value)
