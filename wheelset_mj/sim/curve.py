@@ -39,7 +39,7 @@ import numpy as np
 from contact_plugin import ContactParam, DriveSlot, drive_slots, pair_contact, set_drive_speed
 from wheelset_mj.errors import ScenarioError
 from wheelset_mj.models.rig import roller_speed_ref
-from wheelset_mj.track.alignment import Alignment, Hand
+from wheelset_mj.track.alignment import Alignment, Hand, check_radius, minimum_radius
 from wheelset_mj.track.steady_curve import SteadyCurve
 
 if TYPE_CHECKING:
@@ -54,6 +54,7 @@ __all__ = [
     "apply_curve",
     "clear_curve",
     "curve_pairs",
+    "geometric_limit",
     "roller_rates",
 ]
 
@@ -93,6 +94,21 @@ def curve_pairs(sim: Simulation) -> tuple[CurvePair, ...]:
     return tuple(out)
 
 
+def geometric_limit(sim: Simulation) -> float:
+    """The vehicle's smallest curve radius [m] (``track.alignment.minimum_radius``): the
+    largest half span of the wheelsets under one parent body (a rigid wheelbase) against the
+    flange clearance; a0 for the single wheelset."""
+    params = sim.params
+    a0 = params.wheelset.contact_half_distance
+    if sim.fleet is None:
+        return minimum_radius(0.0, params.flange.clearance, a0)
+    by_parent: dict[str, list[float]] = {}
+    for ws in sim.fleet.built.vehicle.wheelsets:
+        by_parent.setdefault(ws.parent, []).append(ws.pos[0])
+    half = max(0.5 * (max(xs) - min(xs)) for xs in by_parent.values())
+    return minimum_radius(half, params.flange.clearance, a0)
+
+
 def apply_curve(
     sim: Simulation,
     curve: SteadyCurve,
@@ -116,6 +132,7 @@ def apply_curve(
         gravity = np.array([0.0, gravity[1], -curve.gravity])
     model.opt.gravity[:] = gravity
     pairs = curve_pairs(sim)
+    check_radius(curve.radius, geometric_limit(sim))
     away = [p.x for p in pairs if abs(p.x) > 1e-9]
     if mode is Emulation.TRACK and away:
         raise ScenarioError(

@@ -75,3 +75,16 @@ def test_scenario_curve_table() -> None:
         with pytest.raises(ScenarioError) as info:
             scenario_from_dict({"curve": bad})
         assert "\n" not in str(info.value) and "curve" in str(info.value)
+
+
+@pytest.mark.slow
+def test_radius_below_the_bogies_geometric_limit_is_refused() -> None:
+    """The Cooperrider bogie: b = 1.074 m, clearance 9.1 mm, limit b^2 / (4 c) = 31.7 m."""
+    from wheelset_mj.sim.curve import geometric_limit
+
+    params = load_params("cooperrider_bogie").with_support("rollers")
+    sim = Simulation(params, 10.0, vehicle="bogie")
+    assert geometric_limit(sim) == pytest.approx(1.074**2 / (4 * 0.0091), rel=1e-12)
+    with pytest.raises(ScenarioError) as info:
+        apply_curve(sim, SteadyCurve(25.0, 0.0, 10.0), "rig")
+    assert "\n" not in str(info.value) and "geometric limit" in str(info.value)
