@@ -44,6 +44,7 @@ def run(args: argparse.Namespace) -> int:
     """Find the steady state(s); print a summary or the JSON payload."""
     from wheelset_mj.analysis.curving.study import curve_study, emulation_error
     from wheelset_mj.config.params import SupportKind
+    from wheelset_mj.errors import ScenarioError
     from wheelset_mj.track.steady_curve import SteadyCurve
 
     vehicle, params = vehicle_params_from_args(args)
@@ -55,6 +56,8 @@ def run(args: argparse.Namespace) -> int:
             args.radius, args.cant, args.cant_deficiency, args.hand, gravity=g
         )
     results = []
+    if args.speed_error != 0.0 and params.support.kind is not SupportKind.ROLLERS:
+        raise ScenarioError("--speed-error applies to a rig's emulation; add --support rollers")
     if params.support.kind is SupportKind.ROLLERS:
         if vehicle is None:  # the track's steady state beside the emulation
             results.append(curve_study(params.with_support("track"), curve, None, args.settle))

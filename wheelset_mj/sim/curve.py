@@ -36,7 +36,15 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from contact_plugin import ContactParam, DriveSlot, drive_slots, pair_contact, set_drive_speed
+from contact_plugin import (
+    ContactParam,
+    DriveSlot,
+    SupportMotion,
+    drive_slots,
+    pack_motion,
+    pair_contact,
+    set_drive_speed,
+)
 from wheelset_mj.errors import ScenarioError
 from wheelset_mj.models.rig import roller_speed_ref
 from wheelset_mj.track.alignment import Alignment, Hand, check_radius, minimum_radius
@@ -44,6 +52,7 @@ from wheelset_mj.track.steady_curve import SteadyCurve
 
 if TYPE_CHECKING:
     from wheelset_mj.sim.simulation import Simulation
+    from wheelset_mj.vehicles.build import MotionFor
 
 __all__ = [
     "AlignmentObserver",
@@ -51,7 +60,10 @@ __all__ = [
     "CurvePair",
     "curve_at",
     "Emulation",
+    "alignment_motion",
     "apply_curve",
+    "curve_motion",
+    "rig_pair_yaw_motion",
     "clear_curve",
     "curve_pairs",
     "geometric_limit",
@@ -133,8 +145,9 @@ def apply_curve(
     model.opt.gravity[:] = gravity
     pairs = curve_pairs(sim)
     check_radius(curve.radius, geometric_limit(sim))
+    channel = sim.support_motion is not None  # the kernel's channel carries the kinematics
     away = [p.x for p in pairs if abs(p.x) > 1e-9]
-    if mode is Emulation.TRACK and away:
+    if mode is Emulation.TRACK and away and not channel:
         raise ScenarioError(
             f"curve on track: a wheelset at x = {away[0]:g} m from the vehicle's reference "
             "needs the track's local yaw x/R under it (not in this build); run the single "
@@ -146,7 +159,8 @@ def apply_curve(
         frame = pair.sigma * omega * pair.a0
         if mode is Emulation.RIG and pair.sigma > 0.0:
             frame -= speed_error * speed  # the left roller's surface at -V (1 + error) ...
-        pair_contact(model, pair.index)[ContactParam.FRAME_SPEED] = 0.0 if driven else frame
+        own = 0.0 if driven or (channel and mode is Emulation.TRACK) else frame
+        pair_contact(model, pair.index)[ContactParam.FRAME_SPEED] = own
     if driven:
         _drive_speed_difference(sim, curve, pairs, speed_error)
 
@@ -258,3 +272,73 @@ class AlignmentObserver:
 
     def finish(self, sim: Simulation, result: object) -> None:
         return None
+
+
+# Sign of the channel's frame yaw: the rails turn at -Omega relative to the turning frame
+# (a left-hand curve, Omega > 0, turns the frame to the left over rails at rest).
+FRAME_YAW_SIGN = -1.0
+
+
+def curve_motion(curve: SteadyCurve) -> MotionFor:
+    """Per-pair support motion of a constant ``curve`` (a table in time, constant): the local
+    track under a wheelset at x_i yawed by ``x_i k`` and shifted by ``x_i^2 k / 2``, the rails
+    turning at ``-Omega`` about the pair's own origin (docs/CURVES.md)."""
+    k = curve.curvature
+    omega = curve.yaw_rate
+
+    def motion_for(index: int, origin: tuple[float, float, float]) -> SupportMotion:
+        x = float(origin[0])
+        ones = np.ones(2)
+        zeros = np.zeros(2)
+        table = pack_motion(
+            0.0, 1.0, lateral=0.5 * x * x * k * ones, yaw=x * k * ones,
+            derivatives={"lateral": zeros, "yaw": zeros},
+            frame_yaw=FRAME_YAW_SIGN * omega * ones,
+        )  # fmt: skip
+        return SupportMotion(table, rate=1.0, phase=0.0)
+
+    return motion_for
+
+
+def alignment_motion(
+    alignment: Alignment, speed: float, start_distance: float = 0.0, step: float = 0.5
+) -> MotionFor:
+    """Per-pair support motion along ``alignment`` run at ``speed`` V [m/s] from
+    ``start_distance`` [m] (tables in distance, abscissa rate V: a speed that changes during
+    the run is not followed): for the wheelset at
+    x_i and the vehicle's reference at ``s_ref = u - x_i``, the track at u seen from the frame
+    that follows the reference: yaw ``theta(u) - theta(s_ref)``, lateral offset (the centre
+    line's position rotated into that frame), roll ``-(phi(u) - phi(s_ref))`` (the support's
+    left side up > 0), frame yaw per metre ``-k(s_ref)``; sampled every ``step`` [m] from 50 m
+    before the start to 50 m past the end."""
+
+    def motion_for(index: int, origin: tuple[float, float, float]) -> SupportMotion:
+        x = float(origin[0])
+        u = np.arange(-50.0, alignment.length + 50.0 + step, step)
+        ref = u - x
+        theta_ref = alignment.heading(ref)
+        yaw = alignment.heading(u) - theta_ref
+        d = alignment.position(u) - alignment.position(ref)
+        lateral = -np.sin(theta_ref) * d[:, 0] + np.cos(theta_ref) * d[:, 1]
+        roll = -(alignment.cant_angle(u) - alignment.cant_angle(ref))
+        frame_yaw = FRAME_YAW_SIGN * alignment.curvature(ref)
+        table = pack_motion(
+            float(u[0]), step, lateral=lateral, roll=roll, yaw=yaw, frame_yaw=frame_yaw
+        )
+        return SupportMotion(table, rate=float(speed), phase=start_distance + x)
+
+    return motion_for
+
+
+def rig_pair_yaw_motion(curve: SteadyCurve) -> MotionFor:
+    """A rig's roller pairs yawed as the track under each wheelset, ``x_i k`` (b/R for a
+    two-axle bogie), with no frame rotation and no offset: the pair-yaw part of a curve's
+    emulation."""
+    k = curve.curvature
+
+    def motion_for(index: int, origin: tuple[float, float, float]) -> SupportMotion:
+        x = float(origin[0])
+        table = pack_motion(0.0, 1.0, yaw=x * k * np.ones(2), derivatives={"yaw": np.zeros(2)})
+        return SupportMotion(table, rate=1.0, phase=0.0)
+
+    return motion_for

@@ -108,7 +108,7 @@ from wheelset_mj.sim.timestep import (
 )
 from wheelset_mj.sim.vehicle_run import VehicleRun, leading_pose_series
 from wheelset_mj.sim.vehicle_series import VehicleLayout, VehicleSamples, bytes_per_sample
-from wheelset_mj.vehicles.build import build_vehicle
+from wheelset_mj.vehicles.build import MotionFor, build_vehicle, with_support_motion
 from wheelset_mj.vehicles.data import VehicleData, load_vehicle
 from wheelset_mj.vehicles.user_model import UserModel, build_user_model
 
@@ -192,6 +192,10 @@ class Simulation:
     or "euler" are first order in dt for the contact forces, which they treat explicitly (a
     growth rate near the critical speed is biased by O(dt)); "rk4" is fourth order at four
     contact evaluations per step; the time-step guard scales with each one's stability region.
+    ``support_motion(k, origin)``: contact pair k's support-motion table from its index and
+    track-frame origin [m] (a curve's track under each wheelset: ``wheelset_mj.sim.curve``),
+    on the single wheelset's rails or ideal rollers and on vehicle files; None: supports in
+    place (the model as before).
     """
 
     def __init__(
@@ -213,6 +217,7 @@ class Simulation:
         vehicle: VehicleData | UserModel | str | None = None,
         check_rollers: bool = True,
         integrator: Integrator | str = Integrator.IMPLICITFAST,
+        support_motion: MotionFor | None = None,
     ) -> None:
         if not (isinstance(speed, int | float) and math.isfinite(speed) and speed > 0.0):
             raise ScenarioError(f"speed must be a finite number > 0 [m/s], got {speed!r}")
@@ -276,6 +281,15 @@ class Simulation:
         self.rig: DrivenRig | None = None
         self._check_sliding = axle_motor or is_driven(params)  # sim.sliding: status "sliding"
         self.fleet: VehicleRun | None = None  # a vehicle of several bodies
+        self.support_motion = support_motion
+        if support_motion is not None and (
+            isinstance(self.vehicle_data, UserModel)
+            or (self.vehicle_data is None and (axle_motor or is_driven(params)))
+        ):
+            raise ScenarioError(
+                "support_motion: not for a user's own model, a driven single-wheelset rig or an "
+                "axle motor; give a vehicle file or the plain scene"
+            )
         if self.vehicle_data is not None:
             self.fleet = self._build_vehicle(self.vehicle_data, check_rollers, profiles)
             self.step_limit = self._step_limit_at(self.speed)  # the whole model's
@@ -296,7 +310,7 @@ class Simulation:
             self.rig = None if layout is None else DrivenRig(self.built.model, layout)
         else:
             profile = None if self.profile is None else self.profile.table
-            self.built = _build_with_pairs(params, self.dt, self.setup, profile)
+            self.built = _build_with_pairs(params, self.dt, self.setup, profile, support_motion)
         self.model = self.built.model
         self.model.opt.integrator = self.integrator.mujoco
         self.data = mujoco.MjData(self.model)
@@ -351,8 +365,9 @@ class Simulation:
                 built = build_user_model(vehicle, self.params, self.dt, setup_for, check_rollers)
             else:
                 built = build_vehicle(
-                    vehicle, self.params, self.dt, setup_for, self.speed, check_rollers
-                )
+                    vehicle, self.params, self.dt, setup_for, self.speed, check_rollers,
+                    self.support_motion,
+                )  # fmt: skip
         except ContactInputError as exc:
             raise ScenarioError(str(exc)) from None
         by_name = {w.name: contacts[id(w.params)] for w in built.wheelsets if contacts}
@@ -910,12 +925,20 @@ def _check_profile_options(compiled: bool) -> None:
 
 
 def _build_with_pairs(
-    params: Params, dt: float, setup: ContactSetup, profile: np.ndarray | None = None
+    params: Params,
+    dt: float,
+    setup: ContactSetup,
+    profile: np.ndarray | None = None,
+    support_motion: MotionFor | None = None,
 ) -> BuiltModel:
     """The scene of ``params`` with the wheelset's two contact pairs declared in it
-    (``profile``: the packed profile table of profile pairs)."""
+    (``profile``: the packed profile table of profile pairs; ``support_motion``: their
+    support-motion tables)."""
     spec = build_spec(params, dt)
-    model = declare_pairs(spec, wheelset_pairs(WHEELSET_BODY, setup, profile=profile))
+    pairs = with_support_motion(
+        wheelset_pairs(WHEELSET_BODY, setup, profile=profile), support_motion
+    )
+    model = declare_pairs(spec, pairs)
     body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, WHEELSET_BODY)
     roller_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, ROLLER_BODY)
     roller_mocap = int(model.body_mocapid[roller_id]) if roller_id >= 0 else -1

@@ -41,7 +41,14 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from contact_plugin import ContactSetup, GeometryParam, SupportKind, WheelPair, declare_pairs
+from contact_plugin import (
+    ContactSetup,
+    GeometryParam,
+    SupportKind,
+    SupportMotion,
+    WheelPair,
+    declare_pairs,
+)
 from wheelset_mj.config.params import LoadParams, Params
 from wheelset_mj.errors import ParameterError
 from wheelset_mj.models.builder import WHEELSET_BODY
@@ -296,6 +303,16 @@ def add_roller_mocap(spec: mujoco.MjSpec, name: str, origin: np.ndarray, params:
         )
 
 
+MotionFor = Callable[[int, tuple[float, float, float]], SupportMotion | None]
+
+
+def with_support_motion(pairs: list[WheelPair], motion_for: MotionFor | None) -> list[WheelPair]:
+    """``pairs`` with each one's support-motion table from ``motion_for(k, origin)``."""
+    if motion_for is None:
+        return pairs
+    return [dataclasses.replace(p, motion=motion_for(k, p.origin)) for k, p in enumerate(pairs)]
+
+
 def build_vehicle(
     vehicle: VehicleData,
     params: Params,
@@ -303,6 +320,7 @@ def build_vehicle(
     setup_for: Callable[[Params], tuple[ContactSetup, np.ndarray | None]],
     speed: float,
     check_rollers: bool = True,
+    support_motion: MotionFor | None = None,
 ) -> BuiltVehicle:
     """Compile ``vehicle`` on ``params.support`` with its contact pairs declared.
 
@@ -310,7 +328,10 @@ def build_vehicle(
     flange and law data; ``forces.build_contact_setup``) and its packed profile table (None:
     the dicone's analytic pairs; a table: profile pairs); ``speed`` V [m/s] is only written
     into the pairs' nominal settings. ``check_rollers=False`` lets ideal roller pairs overlap
-    (only for the mathematical limit r_r -> infinity at a fixed wheelbase)."""
+    (only for the mathematical limit r_r -> infinity at a fixed wheelbase).
+    ``support_motion(k, origin)``: pair k's support-motion table (``contact_plugin``'s
+    ``SupportMotion``) from its index and track-frame origin [m], or None (a curve's track
+    under each wheelset, ``wheelset_mj.sim.curve``)."""
     per_ws = wheelset_params(vehicle, params)
     spec = mujoco.MjSpec()
     spec.option.timestep = timestep
@@ -383,6 +404,7 @@ def build_vehicle(
             for j in sorted(coef):
                 name = mujoco.mj_id2name(probe, mujoco.mjtObj.mjOBJ_JOINT, j)
                 tendon.wrap_joint(name, coef[j])
+    pairs = with_support_motion(pairs, support_motion)
     model = declare_pairs(spec, pairs, drives)
     layout = None
     if driven and rollers:

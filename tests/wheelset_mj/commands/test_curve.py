@@ -33,8 +33,8 @@ def test_curve_json_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     [
         ["curve", "--radius", "600", "--cant", "0.25", "--speed", "30"],
         pytest.param(
-            ["curve", "--radius", "600", "--speed", "30", "--vehicle", "bogie"],
-            marks=pytest.mark.slow,  # builds the bogie before the curve refuses it
+            ["curve", "--radius", "600", "--speed", "30", "--speed-error", "0.001"],
+            marks=pytest.mark.slow,  # builds the wheelset before the curve refuses it
         ),
     ],
 )

@@ -2,8 +2,8 @@
 
 Conventions (EN 14363's names; project frame x forward, y left, z up; wheel 0 right, 1 left):
 
-* ``lateral`` v [m]: the wheelset centre's offset from its nominal centre (the track centre
-  line at the wheelset), > 0 to the left;
+* ``lateral`` v [m]: the wheelset centre's offset from the local track centre line (its
+  nominal centre shifted by ``x_i^2 / (2 R)`` on a curved track), > 0 to the left;
 * ``angle_of_attack`` [rad]: the wheelset's yaw relative to the local track tangent,
   ``psi - x_i / R`` (signed curvature), > 0 nose to the left (on a rig whose roller
   pairs do not yaw: ``psi``);
@@ -90,25 +90,27 @@ def curving_quantities(
     k = 0.0 if curve is None or rig else curve.curvature
     xs = {p.index: p.x for p in curve_pairs(sim)}
     out = []
-    for name, body, lat_q, yaw_q, pairs in _wheelsets(sim):
+    for name, body, _lat_q, _yaw_q, pairs in _wheelsets(sim):
         rec = records[list(pairs)]
+        x = xs[pairs[0]]
         origin_y = float(pair_origin_y(sim, pairs[0]))
-        centre_y = float(data.xpos[body, 1]) - origin_y
-        flange = flange_force(centre_y, pair_contact(model, pairs[0]))
+        # the local track's offset x^2 k / 2 and yaw x k under the wheelset (on track)
+        lateral = float(data.xpos[body, 1]) - origin_y - 0.5 * x * x * k
+        flange = flange_force(lateral, pair_contact(model, pairs[0]))
         fy = rec[:, WheelOut.FX + 1].copy()
-        fy[0 if centre_y < 0.0 else 1] += flange
+        fy[0 if lateral < 0.0 else 1] += flange
         y = sign * fy
         q = rec[:, WheelOut.FX + 2].copy()
         t_gamma = np.abs(rec[:, WheelOut.TX] * rec[:, WheelOut.VX])
         t_gamma += np.abs(rec[:, WheelOut.TY] * rec[:, WheelOut.VY])
         t_gamma += np.abs(rec[:, WheelOut.MZ] * rec[:, WheelOut.SPIN])
-        yaw = float(data.qpos[yaw_q]) if yaw_q >= 0 else 0.0
-        lateral = float(data.qpos[lat_q]) if lat_q >= 0 else centre_y
+        rot = data.xmat[body]
+        yaw = float(np.arctan2(-rot[1], rot[4]))  # the axle (body y) turned about z
         out.append(
             WheelsetQuantities(
                 name=name,
                 lateral=lateral,
-                angle_of_attack=yaw - xs[pairs[0]] * k,
+                angle_of_attack=yaw - x * k,
                 y=y,
                 q=q,
                 y_over_q=np.divide(y, q, out=np.full(2, np.nan), where=q > 0.0),

@@ -21,7 +21,13 @@ from wheelset_mj.analysis.curving.closed_form import quasi_static_wheelset
 from wheelset_mj.analysis.curving.quantities import WheelsetQuantities, curving_quantities
 from wheelset_mj.analysis.curving.steady_state import steady_state
 from wheelset_mj.config.params import Params, SupportKind
-from wheelset_mj.sim.curve import CurveObserver, Emulation, apply_curve
+from wheelset_mj.sim.curve import (
+    CurveObserver,
+    Emulation,
+    apply_curve,
+    curve_motion,
+    rig_pair_yaw_motion,
+)
 from wheelset_mj.track.steady_curve import SteadyCurve
 
 __all__ = ["COMPARED", "CurveResult", "curve_study", "emulation_error"]
@@ -67,14 +73,22 @@ def curve_study(
     vehicle: Any = None,
     settle: float = 3.0,
     speed_error: float = 0.0,
+    pair_yaw: bool = True,
 ) -> CurveResult:
     """The steady state of ``vehicle`` (None: the single wheelset of ``params``) in ``curve``
     on ``params``'s support: on track the curve itself, on rollers its emulation (module
-    docstring of ``wheelset_mj.sim.curve``); ``settle`` [s] of simulation before Newton."""
+    docstring of ``wheelset_mj.sim.curve``; on track through the kernel's support-frame channel,
+    ``curve_motion``; on a rig the roller pairs yawed by x_i / R unless ``pair_yaw=False``);
+    ``settle`` [s] of simulation before Newton."""
     from wheelset_mj.sim.simulation import Simulation
 
     rig = params.support.kind is SupportKind.ROLLERS
-    sim = Simulation(params, curve.speed, vehicle=vehicle)
+    motion = None
+    if vehicle is not None or not rig:  # the single wheelset on a rig needs no pair yaw
+        motion = rig_pair_yaw_motion(curve) if rig else curve_motion(curve)
+    if not pair_yaw and rig:
+        motion = None
+    sim = Simulation(params, curve.speed, vehicle=vehicle, support_motion=motion)
     mode = Emulation.RIG if rig else Emulation.TRACK
     apply_curve(sim, curve, mode, speed_error)
     if settle > 0.0:

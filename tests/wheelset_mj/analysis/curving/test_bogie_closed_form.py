@@ -56,6 +56,45 @@ def test_bogie_on_the_rig_against_the_closed_form(
     assert state.qpos[joint["frame/roll"]] == pytest.approx(reference.frame[2], rel=0.02)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize(("radius", "deficiency"), [(1600.0, 0.1), (3000.0, 0.0)])
+def test_bogie_on_curved_track_against_the_closed_form(radius: float, deficiency: float) -> None:
+    """The Cooperrider bogie on a curved track (the local track under each wheelset yawed by
+    x/R and shifted by x^2/(2R), the rails turning at -V/R: the kernel's support-frame
+    channel): frame and wheelset offsets within 2 % of the largest, yaws and angles of attack
+    within 2 % of b / R, frame roll within 2 %."""
+    from wheelset_mj.analysis.curving.quantities import curving_quantities
+    from wheelset_mj.sim.curve import curve_motion
+
+    vehicle = load_vehicle("bogie")
+    params = load_params("cooperrider_bogie")
+    curve = SteadyCurve.from_cant_deficiency(radius, 0.11, deficiency)
+    reference = quasi_static_bogie(params, vehicle, curve)
+    sim = Simulation(params, curve.speed, vehicle=vehicle, support_motion=curve_motion(curve))
+    sim.run(3.0, observers=(CurveObserver(curve),))
+    state = steady_state(sim)
+    joint = {
+        n: int(sim.model.jnt_qposadr[mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_JOINT, n)])
+        for n in ("frame/lateral", "frame/yaw", "frame/roll")
+    }
+    wheelsets = sim.fleet.built.wheelsets  # type: ignore[union-attr]
+    lateral = np.array(
+        [state.qpos[joint["frame/lateral"]]] + [state.qpos[w.qpos[Dof.LATERAL]] for w in wheelsets]
+    )
+    expected = np.concatenate([[reference.frame[0]], reference.lateral])
+    assert np.max(np.abs(lateral - expected)) < 0.02 * np.max(np.abs(expected))
+    radial = 1.074 / radius
+    yaws = np.array(
+        [state.qpos[joint["frame/yaw"]]] + [state.qpos[w.qpos[Dof.YAW]] for w in wheelsets]
+    )
+    assert np.max(np.abs(yaws - np.concatenate([[reference.frame[1]], reference.yaw]))) < (
+        0.02 * radial
+    )
+    aoa = np.array([w.angle_of_attack for w in curving_quantities(sim, curve)])
+    assert np.max(np.abs(aoa - reference.angle_of_attack)) < 0.02 * radial
+    assert state.qpos[joint["frame/roll"]] == pytest.approx(reference.frame[2], rel=0.02)
+
+
 def test_bogie_on_track_steers_towards_radial() -> None:
     """On track the closed form's angles of attack lie between the rigid bogie's -+b/R and
     radial (0): the leading wheelset's nose outwards, the trailing one's inwards."""
