@@ -365,6 +365,7 @@ def _run(args: argparse.Namespace) -> int:
         params = params.with_overrides(overrides)
     if scenario.support is not None:
         params = params.with_support(scenario.support)
+    motion = _curve_motion(params, scenario, vehicle is not None)
     sim = Simulation(
         params,
         speed=scenario.speed,
@@ -377,6 +378,7 @@ def _run(args: argparse.Namespace) -> int:
         vehicle_mass=args.vehicle_mass_per_axle,
         polach=POLACH_SETS[args.polach_set],
         vehicle=vehicle,
+        support_motion=motion,
     )
     if args.axle_torque is not None:
         _set_axle_torque(sim, args.axle_torque)
@@ -436,6 +438,20 @@ def _run(args: argparse.Namespace) -> int:
         if recorder is not None:
             recorder.close()
     return exit_code(result.status, sim.stop_signal)
+
+
+def _curve_motion(params: Any, scenario: Scenario, vehicle: bool) -> Any:
+    """The support-frame motion of the scenario's ``[curve]`` on track (the local track under
+    each wheelset, ``wheelset_mj.sim.curve.alignment_motion``), None on rollers or without one
+    (a rig's emulation: roller speeds and lateral force only)."""
+    from wheelset_mj.config.params import SupportKind
+    from wheelset_mj.sim.curve import alignment_motion
+    from wheelset_mj.track.alignment import alignment_from_table
+
+    if not scenario.curve or params.support.kind is SupportKind.ROLLERS:
+        return None
+    start = float(scenario.curve.get("start_distance", 0.0))
+    return alignment_motion(alignment_from_table(scenario.curve), scenario.speed, start)
 
 
 def _curve_observer(sim: Any, table: dict[str, Any]) -> Any:

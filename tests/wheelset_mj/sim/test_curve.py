@@ -88,3 +88,41 @@ def test_radius_below_the_bogies_geometric_limit_is_refused() -> None:
     with pytest.raises(ScenarioError) as info:
         apply_curve(sim, SteadyCurve(25.0, 0.0, 10.0), "rig")
     assert "\n" not in str(info.value) and "geometric limit" in str(info.value)
+
+
+@pytest.mark.slow
+def test_bogie_through_a_transition_on_the_channel() -> None:
+    """The Cooperrider bogie at 40 m/s into a 1600 m / 110 mm curve through a 60 m clothoid,
+    the track under each wheelset from the alignment (the kernel's support-frame channel):
+    over the last 50 m of the constant radius the frame and the leading wheelset sit within
+    2 % of the constant curve's Newton steady state."""
+    import mujoco
+
+    from wheelset_mj.analysis.curving.steady_state import steady_state
+    from wheelset_mj.sim.curve import (
+        AlignmentObserver,
+        CurveObserver,
+        alignment_motion,
+        curve_motion,
+    )
+    from wheelset_mj.track.alignment import curve_alignment
+
+    params = load_params("cooperrider_bogie")
+    speed = 40.0
+    track = curve_alignment(1600.0, 0.11, 120.0, 60.0, tangent=20.0)
+    sim = Simulation(params, speed, vehicle="bogie", support_motion=alignment_motion(track, speed))
+    result = sim.run(6.0, sample_rate=200.0, observers=(AlignmentObserver(track),))
+    curve = SteadyCurve(1600.0, 0.11, speed)
+    steady = Simulation(params, speed, vehicle="bogie", support_motion=curve_motion(curve))
+    steady.run(3.0, observers=(CurveObserver(curve),))
+    state = steady_state(steady)
+    frame = state.qpos[
+        steady.model.jnt_qposadr[
+            mujoco.mj_name2id(steady.model, mujoco.mjtObj.mjOBJ_JOINT, "frame/lateral")
+        ]
+    ]
+    axle = float(steady.data.xpos[steady.fleet.built.wheelsets[0].body, 1])  # type: ignore[union-attr]
+    s = speed * result.time
+    late = (s > 150.0) & (s < 200.0)
+    assert np.all(np.abs(result.bodies["frame"]["lateral"][late] / frame - 1.0) < 0.02)
+    assert np.all(np.abs(result.bodies["axle1"]["lateral"][late] / axle - 1.0) < 0.02)
