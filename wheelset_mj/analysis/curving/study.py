@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -29,6 +29,9 @@ from wheelset_mj.sim.curve import (
     rig_pair_yaw_motion,
 )
 from wheelset_mj.track.steady_curve import SteadyCurve
+
+if TYPE_CHECKING:
+    from wheelset_mj.sim.simulation import Simulation
 
 __all__ = ["COMPARED", "CurveResult", "curve_study", "emulation_error"]
 
@@ -79,7 +82,8 @@ def curve_study(
     on ``params``'s support: on track the curve itself, on rollers its emulation (module
     docstring of ``wheelset_mj.sim.curve``; on track through the kernel's support-frame channel,
     ``curve_motion``; on a rig the roller pairs yawed by x_i / R unless ``pair_yaw=False``);
-    ``settle`` [s] of simulation before Newton."""
+    ``settle`` [s] of simulation before Newton, which starts from the mean state of the run's
+    second half."""
     from wheelset_mj.sim.simulation import Simulation
 
     rig = params.support.kind is SupportKind.ROLLERS
@@ -91,8 +95,10 @@ def curve_study(
     sim = Simulation(params, curve.speed, vehicle=vehicle, support_motion=motion)
     mode = Emulation.RIG if rig else Emulation.TRACK
     apply_curve(sim, curve, mode, speed_error)
+    mean = _MeanState(0.5 * settle)
     if settle > 0.0:
-        sim.run(duration=settle, observers=(CurveObserver(curve, mode, speed_error),))
+        sim.run(duration=settle, observers=(CurveObserver(curve, mode, speed_error), mean))
+        mean.apply(sim)
     state = steady_state(sim)
     closed = None
     if sim.fleet is None and not rig:
@@ -106,6 +112,44 @@ def curve_study(
         state.residual,
         closed,
     )
+
+
+class _MeanState:
+    """A run observer that averages ``qpos`` and ``qvel`` over the samples after ``after``
+    [s]: the start for Newton (a limit cycle or a flange bounce averages out)."""
+
+    def __init__(self, after: float) -> None:
+        self.after = after
+        self.qpos: np.ndarray | None = None
+        self.qvel: np.ndarray | None = None
+        self.count = 0
+
+    def start_run(self) -> None:
+        self.qpos = self.qvel = None
+        self.count = 0
+
+    def start(self, sim: Simulation) -> None:
+        self.start_run()
+
+    def sample(self, sim: Simulation, index: int) -> None:
+        if float(sim.data.time) < self.after:
+            return
+        if self.qpos is None or self.qvel is None:
+            self.qpos = np.zeros(sim.model.nq)
+            self.qvel = np.zeros(sim.model.nv)
+        self.qpos += sim.data.qpos
+        self.qvel += sim.data.qvel
+        self.count += 1
+
+    def finish(self, sim: Simulation, result: object) -> None:
+        return None
+
+    def apply(self, sim: Simulation) -> None:
+        """Put the mean state into ``sim.data`` (nothing when no sample was taken)."""
+        if self.qpos is None or self.qvel is None or self.count == 0:
+            return
+        sim.data.qpos[:] = self.qpos / self.count
+        sim.data.qvel[:] = self.qvel / self.count
 
 
 def emulation_error(track: CurveResult, rig: CurveResult) -> dict[str, float]:
