@@ -88,6 +88,35 @@ def main() -> None:
             f"y {100 * (base.lateral / nospin.lateral - 1):+.3f} %, aoa "
             f"{100 * (base.yaw / nospin.yaw - 1):+.3f} %"
         )
+    bogie_section()
+
+
+def bogie_section() -> None:
+    """5. The Cooperrider bogie (cooperrider_bogie, its 0.6 m rig): track against the rig's
+    emulation with and without the roller pairs yawed by b/R."""
+    from wheelset_mj.vehicles.data import load_vehicle
+
+    vehicle = load_vehicle("bogie")
+    params = load_params("cooperrider_bogie")
+    print("5. the Cooperrider bogie, track vs rig (0.6 m rollers), 110 mm cant, 100 mm deficiency")
+    print("   " + header())
+    for radius in (600.0, 1600.0, 3000.0):
+        curve = SteadyCurve.from_cant_deficiency(radius, 0.11, 0.1)
+        try:
+            track = curve_study(params, curve, vehicle)
+            for w in track.wheelsets:
+                print(
+                    f"   R {radius:g} m track {w.name}: y = {w.lateral * 1e3:.3f} mm, "
+                    f"aoa = {w.angle_of_attack * 1e3:.3f} mrad, Y = {w.y[0]:.0f} / {w.y[1]:.0f} N, "
+                    f"Q = {w.q[0]:.0f} / {w.q[1]:.0f} N, sum Y = {w.sum_y:.0f} N, "
+                    f"T-gamma = {w.t_gamma[0]:.1f} / {w.t_gamma[1]:.1f} N"
+                )
+            for yaw in (True, False):
+                rig = curve_study(rig_params(params), curve, vehicle, pair_yaw=yaw)
+                label = f"R {radius:g} m, {'pairs yawed' if yaw else 'no pair yaw'}"
+                print("   " + row(label, emulation_error(track, rig)))
+        except Exception as exc:  # noqa: BLE001 - a table row, not a program
+            print(f"   R {radius:g} m: {exc}")
 
 
 if __name__ == "__main__":

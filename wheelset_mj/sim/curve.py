@@ -60,6 +60,7 @@ __all__ = [
     "CurvePair",
     "curve_at",
     "Emulation",
+    "align_to_curve",
     "alignment_motion",
     "apply_curve",
     "curve_motion",
@@ -221,6 +222,8 @@ class CurveObserver:
 
     def start(self, sim: Simulation) -> None:
         apply_curve(sim, self.curve, self.emulation, self.speed_error)
+        if sim.support_motion is not None and self.emulation is Emulation.TRACK:
+            align_to_curve(sim, self.curve)
 
     def sample(self, sim: Simulation, index: int) -> None:
         return None
@@ -342,3 +345,37 @@ def rig_pair_yaw_motion(curve: SteadyCurve) -> MotionFor:
         return SupportMotion(table, rate=1.0, phase=0.0)
 
     return motion_for
+
+
+def align_to_curve(sim: Simulation, curve: SteadyCurve) -> None:
+    """Move a vehicle's lateral and yaw joints (the least change, linear in the joints) so
+    that every wheelset sits on the local track of ``curve`` as the support-frame channel
+    places it (offset ``x_i^2 k / 2``, yaw ``x_i k``): the pose of each wheelset relative to
+    its support is then the straight track's it was reset to. The single wheelset (x = 0) is
+    left as it is."""
+    import mujoco
+
+    if sim.fleet is None:
+        return
+    model, data = sim.model, sim.data
+    mujoco.mj_forward(model, data)
+    dofs = [
+        int(model.jnt_dofadr[j])
+        for j in range(model.njnt)
+        if (mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_JOINT, j) or "").rsplit("/", 1)[-1]
+        in ("lateral", "yaw")
+    ]
+    k = curve.curvature
+    rows, target = [], []
+    jacp = np.zeros((3, model.nv))
+    jacr = np.zeros((3, model.nv))
+    for ws in sim.fleet.built.wheelsets:
+        mujoco.mj_jacBody(model, data, jacp, jacr, ws.body)
+        x = float(ws.origin[0])
+        rows += [jacp[1, dofs].copy(), jacr[2, dofs].copy()]
+        target += [0.5 * x * x * k, x * k]
+    step = np.linalg.lstsq(np.array(rows), np.array(target), rcond=None)[0]
+    for dof, dq in zip(dofs, step, strict=True):
+        joint = int(model.dof_jntid[dof])
+        data.qpos[model.jnt_qposadr[joint]] += dq
+    mujoco.mj_forward(model, data)
