@@ -92,13 +92,13 @@ def main() -> None:
 
 
 def bogie_section() -> None:
-    """5. The Cooperrider bogie (cooperrider_bogie, its 0.6 m rig): track against the rig's
-    emulation with and without the roller pairs yawed by b/R."""
+    """5. The Cooperrider bogie (cooperrider_bogie): track against the rig's emulation on its
+    0.6 m rollers and on 10 km rollers, with and without the roller pairs yawed by b/R."""
     from wheelset_mj.vehicles.data import load_vehicle
 
     vehicle = load_vehicle("bogie")
     params = load_params("cooperrider_bogie")
-    print("5. the Cooperrider bogie, track vs rig (0.6 m rollers), 110 mm cant, 100 mm deficiency")
+    print("5. the Cooperrider bogie, track vs rig, 110 mm cant, 100 mm deficiency")
     print("   " + header())
     for radius in (600.0, 1600.0, 3000.0):
         curve = SteadyCurve.from_cant_deficiency(radius, 0.11, 0.1)
@@ -111,9 +111,11 @@ def bogie_section() -> None:
                     f"Q = {w.q[0]:.0f} / {w.q[1]:.0f} N, sum Y = {w.sum_y:.0f} N, "
                     f"T-gamma = {w.t_gamma[0]:.1f} / {w.t_gamma[1]:.1f} N"
                 )
-            for yaw in (True, False):
-                rig = curve_study(rig_params(params), curve, vehicle, pair_yaw=yaw)
-                label = f"R {radius:g} m, {'pairs yawed' if yaw else 'no pair yaw'}"
+            for rr, yaw in ((0.6, True), (0.6, False), (1e4, True), (1e4, False)):
+                rig = curve_study(
+                    rig_params(params, rr), curve, vehicle, pair_yaw=yaw, check_rollers=rr < 1.0
+                )
+                label = f"R {radius:g}, r_r {rr:g}, {'yawed' if yaw else 'no yaw'}"
                 print("   " + row(label, emulation_error(track, rig)))
         except Exception as exc:  # noqa: BLE001 - a table row, not a program
             print(f"   R {radius:g} m: {exc}")

@@ -77,17 +77,18 @@ def _wheelsets(sim: Simulation) -> list[tuple[str, int, int, int, tuple[int, int
 
 
 def curving_quantities(
-    sim: Simulation, curve: SteadyCurve | None, rig: bool = False
+    sim: Simulation, curve: SteadyCurve | None, rig: bool = False, pair_yaw: bool = False
 ) -> list[WheelsetQuantities]:
     """The module docstring's quantities of every wheelset of ``sim`` (a ``Simulation``) at
     its current state (contact records as last evaluated); ``curve`` None: straight track;
-    ``rig``: the supports are roller pairs that do not yaw, so the angle of attack is the
-    wheelset's yaw itself."""
+    ``rig``: the supports are roller pairs that do not shift with the curve, and unless
+    ``pair_yaw`` do not yaw either (the angle of attack is then the wheelset's yaw itself)."""
     model = sim.model
     data = sim.data
     records = pair_records(data)
     sign = 1.0 if curve is None else curve.sign
-    k = 0.0 if curve is None or rig else curve.curvature
+    k = 0.0 if curve is None or rig else curve.curvature  # the local track's offset
+    k_yaw = 0.0 if curve is None or (rig and not pair_yaw) else curve.curvature
     xs = {p.index: p.x for p in curve_pairs(sim)}
     out = []
     for name, body, _lat_q, _yaw_q, pairs in _wheelsets(sim):
@@ -110,7 +111,7 @@ def curving_quantities(
             WheelsetQuantities(
                 name=name,
                 lateral=lateral,
-                angle_of_attack=yaw - x * k,
+                angle_of_attack=yaw - x * k_yaw,
                 y=y,
                 q=q,
                 y_over_q=np.divide(y, q, out=np.full(2, np.nan), where=q > 0.0),

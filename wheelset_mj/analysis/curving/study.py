@@ -77,13 +77,15 @@ def curve_study(
     settle: float = 3.0,
     speed_error: float = 0.0,
     pair_yaw: bool = True,
+    check_rollers: bool = True,
 ) -> CurveResult:
     """The steady state of ``vehicle`` (None: the single wheelset of ``params``) in ``curve``
     on ``params``'s support: on track the curve itself, on rollers its emulation (module
     docstring of ``wheelset_mj.sim.curve``; on track through the kernel's support-frame channel,
     ``curve_motion``; on a rig the roller pairs yawed by x_i / R unless ``pair_yaw=False``);
-    ``settle`` [s] of simulation before Newton, which starts from the mean state of the run's
-    second half."""
+    ``check_rollers=False`` lets a vehicle's roller pairs overlap (very large rollers, the
+    limit r_r -> infinity); ``settle`` [s] of simulation before Newton, which starts from
+    the mean state of the run's second half."""
     from wheelset_mj.sim.simulation import Simulation
 
     rig = params.support.kind is SupportKind.ROLLERS
@@ -92,7 +94,9 @@ def curve_study(
         motion = rig_pair_yaw_motion(curve) if rig else curve_motion(curve)
     if not pair_yaw and rig:
         motion = None
-    sim = Simulation(params, curve.speed, vehicle=vehicle, support_motion=motion)
+    sim = Simulation(
+        params, curve.speed, vehicle=vehicle, support_motion=motion, check_rollers=check_rollers
+    )
     mode = Emulation.RIG if rig else Emulation.TRACK
     apply_curve(sim, curve, mode, speed_error)
     mean = _MeanState(0.5 * settle)
@@ -107,7 +111,7 @@ def curve_study(
     return CurveResult(
         curve,
         "rollers" if rig else "track",
-        curving_quantities(sim, curve, rig),
+        curving_quantities(sim, curve, rig, pair_yaw=rig and motion is not None),
         state.iterations,
         state.residual,
         closed,
