@@ -70,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         from wheelset_mj.output.figures_curve import plot_curve_steady_state
 
-        plot_curve_steady_state(results, args.plot)
+        plot_curve_steady_state(results, args.plot, payload.get("emulation_error"))
         payload["plot"] = args.plot
     if args.json:
         print(dump_json(payload))

@@ -12,12 +12,22 @@ if TYPE_CHECKING:
     from wheelset_mj.analysis.curving.study import CurveResult
 
 
-def plot_curve_steady_state(results: list[CurveResult], path: str) -> None:
+def plot_curve_steady_state(
+    results: list[CurveResult], path: str, errors: dict[str, float] | None = None
+) -> None:
     """Bars per wheelset (offset [mm], angle of attack [mrad]) and per wheel (Y, Q [kN]) for
-    each result (track, rig); written to ``path`` (PNG)."""
+    each result (track, rig) and, with ``errors`` (the rig's emulation error per quantity,
+    relative), a fourth panel of them [%]; written to ``path`` (PNG)."""
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 3, figsize=(12, 4))
+    panels = 4 if errors else 3
+    fig, axes = plt.subplots(1, panels, figsize=(4 * panels, 4))
+    if errors:
+        names = list(errors)
+        axes[3].bar(np.arange(len(names)), [100.0 * errors[n] for n in names], color="C3")
+        axes[3].set_xticks(np.arange(len(names)), names, rotation=45, fontsize=7)
+        axes[3].set_ylabel("rig's emulation error [% of the track's largest]")
+        axes[3].set_yscale("log")
     width = 0.8 / max(1, len(results))
     for i, r in enumerate(results):
         names = [w.name for w in r.wheelsets]
@@ -41,9 +51,10 @@ def plot_curve_steady_state(results: list[CurveResult], path: str) -> None:
         f"R = {c.radius:g} m, cant {c.cant * 1e3:g} mm, V = {c.speed:.1f} m/s, "
         f"cant deficiency {c.cant_deficiency * 1e3:.0f} mm"
     )
+    for ax in axes[:3]:
+        ax.legend(fontsize=7)
     for ax in axes:
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
