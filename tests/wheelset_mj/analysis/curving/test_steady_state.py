@@ -16,29 +16,34 @@ from wheelset_mj.analysis.curving.steady_state import steady_state
 from wheelset_mj.config.params import Params, load_params
 from wheelset_mj.dofs import Dof
 from wheelset_mj.errors import ScenarioError
-from wheelset_mj.sim.curve import CurveObserver, apply_curve, clear_curve
+from wheelset_mj.sim.curve import CurveObserver, apply_curve, clear_curve, curve_motion
 from wheelset_mj.sim.simulation import Simulation
 from wheelset_mj.track.steady_curve import SteadyCurve
 
 pytestmark = pytest.mark.slow
 
 
-def curved(params: Params, curve: SteadyCurve, mode: str = "track", run: float = 0.0) -> Simulation:
-    sim = Simulation(params, curve.speed)
+def curved(
+    params: Params, curve: SteadyCurve, mode: str = "track", run: float = 0.0, channel: bool = False
+) -> Simulation:
+    """The curve on the per-pair frame-speed path, or (``channel``) through the kernel's
+    support-frame channel."""
+    sim = Simulation(params, curve.speed, support_motion=curve_motion(curve) if channel else None)
     apply_curve(sim, curve, mode)
     if run > 0.0:
         sim.run(duration=run)
     return sim
 
 
-def test_suspended_wheelset_against_the_linear_steady_state() -> None:
+@pytest.mark.parametrize("channel", [False, True])
+def test_suspended_wheelset_against_the_linear_steady_state(channel: bool) -> None:
     """3000 m, 50 mm cant, 50 mm cant deficiency (no flange contact): lateral offset and angle
     of attack of the MuJoCo model's steady state within 2 % of the closed form; a 6 s run from
     the centred wheelset settles on it within 1 %."""
     params = load_params("paper_dicone")
     curve = SteadyCurve.from_cant_deficiency(3000.0, 0.05, 0.05)
-    reference = quasi_static_wheelset(params, curve)
-    sim = curved(params, curve, run=6.0)
+    reference = quasi_static_wheelset(params, curve, spin=channel)
+    sim = curved(params, curve, run=6.0, channel=channel)
     settled = sim.data.qpos.copy()
     state = steady_state(sim)
     assert state.residual < 1e-6
@@ -64,13 +69,14 @@ def test_free_wheelset_on_the_pure_rolling_line() -> None:
     assert abs(state.qpos[Dof.YAW]) < 1e-5
 
 
+@pytest.mark.parametrize("channel", [False, True])
 @pytest.mark.parametrize("deficiency", [0.0, 0.1])
-def test_lateral_force_balance(deficiency: float) -> None:
+def test_lateral_force_balance(deficiency: float, channel: bool) -> None:
     """sum Y (wheel on rail, outwards) = m a_nc - F_suspension: with no cant deficiency the
     suspension's force alone, within 1e-6 relative."""
     params = load_params("paper_dicone")
     curve = SteadyCurve.from_cant_deficiency(3000.0, 0.1, deficiency)
-    sim = curved(params, curve, run=1.0)
+    sim = curved(params, curve, run=1.0, channel=channel)
     steady_state(sim)
     q = curving_quantities(sim, curve)[0]
     suspension = -params.suspension.lateral_stiffness * q.lateral  # on the wheelset, +y
