@@ -4,7 +4,9 @@ any MuJoCo model. What a user imports, from this package alone:
 - the records (``WheelsetParams``, ``SupportParams``, ``MaterialParams``, ``FlangeParams``,
   ``SupportKind``) and ``ContactParamSet``, a ready-made record satisfying ``ContactParams``;
 - ``build_contact_setup(params, speed, ...)``: the packed contact setup of one wheelset;
-- ``WheelPair`` / ``wheelset_pairs`` and ``RollerDrive``, ``declare_pairs(spec, pairs, drives)``:
+- ``WheelPair`` / ``wheelset_pairs`` and ``RollerDrive``, a pair's moved support
+  (``SupportMotion`` of a ``pack_motion`` table: rails or rollers displaced over time),
+  ``declare_pairs(spec, pairs, drives)``:
   the model compiled with its contact block (a numeric element named ``BLOCK_NAME`` beside the
   model's own numerics, its userdata region after the model's own userdata);
 - ``install()``: a context manager making the native kernel MuJoCo's passive callback, chained
@@ -51,6 +53,7 @@ if TYPE_CHECKING:
     from contact_plugin.component.pairs import BlockHeader as BlockHeader
     from contact_plugin.component.pairs import DriveSlot as DriveSlot
     from contact_plugin.component.pairs import RollerDrive as RollerDrive
+    from contact_plugin.component.pairs import SupportMotion as SupportMotion
     from contact_plugin.component.pairs import WheelPair as WheelPair
     from contact_plugin.component.pairs import block_userdata as block_userdata
     from contact_plugin.component.pairs import declare_pairs as declare_pairs
@@ -122,6 +125,8 @@ if TYPE_CHECKING:
     from contact_plugin.geometry.profiles.setup import setup_from_files as setup_from_files
     from contact_plugin.geometry.support import Support as Support
     from contact_plugin.geometry.support import support_from_params as support_from_params
+    from contact_plugin.geometry.support_motion import MotionColumn as MotionColumn
+    from contact_plugin.geometry.support_motion import pack_motion as pack_motion
     from contact_plugin.mechanics.creep import CreepForceModel as CreepForceModel
     from contact_plugin.mechanics.creep import CreepForces as CreepForces
     from contact_plugin.mechanics.creep import CreepLaw as CreepLaw
@@ -180,6 +185,7 @@ _FACE: dict[str, tuple[str, str]] = {
     "pair_block": ("contact_plugin.component.pairs", "pair_block"),
     "WheelPair": ("contact_plugin.component.pairs", "WheelPair"),
     "RollerDrive": ("contact_plugin.component.pairs", "RollerDrive"),
+    "SupportMotion": ("contact_plugin.component.pairs", "SupportMotion"),
     "wheelset_pairs": ("contact_plugin.component.pairs", "wheelset_pairs"),
     "declare_pairs": ("contact_plugin.component.pairs", "declare_pairs"),
     "pair_records": ("contact_plugin.component.pairs", "pair_records"),
@@ -237,6 +243,8 @@ _FACE: dict[str, tuple[str, str]] = {
     "nominal_spin": ("contact_plugin.geometry.nominal_patch", "nominal_spin"),
     "Support": ("contact_plugin.geometry.support", "Support"),
     "support_from_params": ("contact_plugin.geometry.support", "support_from_params"),
+    "MotionColumn": ("contact_plugin.geometry.support_motion", "MotionColumn"),
+    "pack_motion": ("contact_plugin.geometry.support_motion", "pack_motion"),
     "PROFILE_KEYS": ("contact_plugin.geometry.profiles.params", "PROFILE_KEYS"),
     "ProfileParams": ("contact_plugin.geometry.profiles.params", "ProfileParams"),
     "profile_params_from_dict": (
@@ -314,6 +322,7 @@ __all__ = [
     "MODEL_EXACT",
     "MODEL_PAPER",
     "MaterialParams",
+    "MotionColumn",
     "N_CONTACT",
     "N_CONTACT_OUTPUTS",
     "N_WHEEL_OUTPUTS",
@@ -334,6 +343,7 @@ __all__ = [
     "SteadyRolling",
     "Support",
     "SupportKind",
+    "SupportMotion",
     "SupportParams",
     "USERDATA_PER_PAIR",
     "USER_LAW_SIGNATURE",
@@ -374,6 +384,7 @@ __all__ = [
     "nominal_contact",
     "nominal_spin",
     "pack_geometry",
+    "pack_motion",
     "pair_block",
     "pair_contact",
     "pair_contact_records",

@@ -72,6 +72,26 @@ TWINS: dict[str, tuple[str, str]] = {
         "flange_force", f"{HERE}::test_flange_force_kernel_equals_its_twin"),
     "component.native.apply_ft_nb": (
         "mujoco.mj_applyFT", f"{HERE}::test_apply_ft_kernel_equals_mujocos_mj_applyft"),
+    "geometry.support_motion.support_frame_nb": (
+        "support_frame_ref",
+        "tests/contact_plugin/geometry/test_support_motion.py::"
+        "test_support_frame_kernel_equals_its_twin"),
+    "geometry.support_motion.moved_support_nb": (
+        "reference_passive",
+        "tests/contact_plugin/test_reference_kernel.py::"
+        "test_the_kernel_equals_its_independent_reference"),
+    "geometry.support_motion.to_support_nb": (
+        "reference_passive",
+        "tests/contact_plugin/test_reference_kernel.py::"
+        "test_the_kernel_equals_its_independent_reference"),
+    "geometry.support_motion.vector_to_track_nb": (
+        "reference_passive",
+        "tests/contact_plugin/test_reference_kernel.py::"
+        "test_the_kernel_equals_its_independent_reference"),
+    "geometry.support_motion.record_to_track_nb": (
+        "reference_passive",
+        "tests/contact_plugin/test_reference_kernel.py::"
+        "test_the_kernel_equals_its_independent_reference"),
     "component.native.pairs_passive_nb": (
         "reference_passive",
         "tests/contact_plugin/test_reference_kernel.py::"

@@ -20,6 +20,12 @@ Per pair k, with wheelset body b (its origin, orientation and twist from MuJoCo'
    ``R = xmat[b]`` (world <- body), angular velocity ``omega = cvel[b, 0:3]`` and the velocity
    of the body origin ``v = cvel[b, 3:6] + omega x (xpos[b] - subtree_com[root])`` (MuJoCo's
    com-based twist), minus the frame speed along x;
+   A pair with a support-motion table (``PairSlot.MOTION``) then has its state expressed in
+   its displaced support frame S, evaluated at ``time`` (``geometry.support_motion``:
+   ``moved_support_nb``); steps 2-5 run in S, and the record's point, force, moment and normal
+   go back to the track frame before the forces are applied (a roller body takes the reaction
+   in its own frame, the S values: its nominal body stands for the moved one). Without a table
+   none of this runs;
 2. the contact search and the contact law of ``contact_plugin.component.forces`` (geometry ->
    Hertz normal force -> creepages -> creep law) fill the pair's record;
 3. the wheel's contact force F at its world point p and the spin moment M are ADDED to
@@ -92,6 +98,12 @@ from contact_plugin.geometry.contact import wheel_contact
 from contact_plugin.geometry.exact import N_OUT as N_GEOMETRY_OUT
 from contact_plugin.geometry.exact import GeometryParam
 from contact_plugin.geometry.profiles.setup import MAX_CONTACTS
+from contact_plugin.geometry.support_motion import (
+    N_MOTION_FRAME,
+    moved_support_nb,
+    record_to_track_nb,
+    vector_to_track_nb,
+)
 from contact_plugin.kernel_cache import cached_cfunc, njit
 
 
@@ -172,6 +184,54 @@ def _apply_with_reaction_nb(
 
 
 @njit(cache=True)
+def _apply_moved_nb(
+    row,
+    r0,
+    origin,
+    frame,
+    reaction,
+    wheel,
+    support,
+    cdof,
+    subtree_com,
+    body_parentid,
+    body_rootid,
+    body_dofnum,
+    body_dofadr,
+    dof_parentid,
+    qfrc,
+):
+    """A contact of a moved support (record ``row`` from column ``r0``, ``WheelOut`` layout,
+    support frame S): the record goes back to the track frame (``record_to_track_nb``), the
+    wheel gets its force and moment at its point; a roller body gets the reaction in its own
+    frame, the S values at the S point (the nominal roller body stands for the displaced one,
+    so the torque about its hinge is the displaced roller's)."""
+    for i in range(3):
+        reaction[i] = row[r0 + WheelOut.PX + i] + origin[i]
+        reaction[3 + i] = -row[r0 + WheelOut.FX + i]
+        reaction[6 + i] = -row[r0 + WheelOut.MX + i]
+    record_to_track_nb(
+        frame, row, r0 + WheelOut.PX, r0 + WheelOut.FX, r0 + WheelOut.MX, r0 + WheelOut.NX
+    )
+    point = reaction[9:12]
+    force = reaction[12:15]
+    torque = reaction[15:18]
+    for i in range(3):
+        point[i] = row[r0 + WheelOut.PX + i] + origin[i]
+        force[i] = row[r0 + WheelOut.FX + i]
+        torque[i] = row[r0 + WheelOut.MX + i]
+    apply_ft_nb(
+        force, torque, point, wheel, cdof, subtree_com, body_parentid, body_rootid,
+        body_dofnum, body_dofadr, dof_parentid, qfrc,
+    )  # fmt: skip
+    if support >= 0:
+        apply_ft_nb(
+            reaction[3:6], reaction[6:9], reaction[0:3], support, cdof, subtree_com,
+            body_parentid, body_rootid, body_dofnum, body_dofadr, dof_parentid, qfrc,
+        )  # fmt: skip
+
+
+@njit(cache=True)
 def pairs_passive_nb(
     block,
     userdata,
@@ -212,6 +272,8 @@ def pairs_passive_nb(
         (MAX_CONTACTS, N_GEOMETRY_OUT)
     )
     local = scratch[Scratch.LOCAL : Scratch.LOCAL + N_CONTACT]
+    frame = scratch[Scratch.MOTION : Scratch.MOTION + N_MOTION_FRAME]
+    reaction = scratch[Scratch.REACTION : Scratch.REACTION + 18]
     for k in range(n_pairs):
         start = HEADER_SIZE + k * PAIR_STRIDE
         slots = block[start : start + PAIR_STRIDE]
@@ -231,6 +293,14 @@ def pairs_passive_nb(
         linvel[0] = cvel[b, 3] + angvel[1] * rz - angvel[2] * ry - contact[ContactParam.FRAME_SPEED]
         linvel[1] = cvel[b, 4] + angvel[2] * rx - angvel[0] * rz
         linvel[2] = cvel[b, 5] + angvel[0] * ry - angvel[1] * rx
+        origin = slots[PairSlot.ORIGIN : PairSlot.ORIGIN + 3]
+        motion = int(slots[PairSlot.MOTION])
+        if motion >= 0:
+            moved_support_nb(
+                block[motion : motion + int(slots[PairSlot.MOTION_SIZE])], time,
+                slots[PairSlot.MOTION_RATE], slots[PairSlot.MOTION_PHASE], frame, centre, rot,
+                linvel, angvel,
+            )  # fmt: skip
         support_dof = int(slots[PairSlot.SUPPORT_DOF])
         if support_dof >= 0:
             kappa = geometry[GeometryParam.KAPPA]
@@ -255,8 +325,25 @@ def pairs_passive_nb(
                 block[profile : profile + int(slots[PairSlot.PROFILE_SIZE])],
                 block[hz : hz + int(slots[PairSlot.HERTZ_SIZE])], rows, local, region, record,
             )  # fmt: skip
+            if motion >= 0:
+                record_to_track_nb(
+                    frame, record, WheelOut.PX, WheelOut.FX, WheelOut.MX, WheelOut.NX
+                )
             for j in range(n_points):
                 r0 = 1 + j * N_CONTACT_OUTPUTS
+                if motion >= 0:
+                    if region[r0 + ContactOut.N] > 0.0:
+                        _apply_moved_nb(
+                            region, r0, origin, frame, reaction, b, support, cdof, subtree_com,
+                            body_parentid, body_rootid, body_dofnum, body_dofadr, dof_parentid,
+                            qfrc,
+                        )  # fmt: skip
+                    else:
+                        record_to_track_nb(
+                            frame, region, r0 + WheelOut.PX, r0 + WheelOut.FX, r0 + WheelOut.MX,
+                            r0 + WheelOut.NX,
+                        )  # fmt: skip
+                    continue
                 if region[r0 + ContactOut.N] <= 0.0:
                     continue
                 for i in range(3):
@@ -282,18 +369,26 @@ def pairs_passive_nb(
         )
         contact_law_nb(geo, geometry, contact, law, centre, linvel, angvel, record)
         record[WheelOut.ITER] = iters
-        for i in range(3):
-            point[i] = record[WheelOut.PX + i] + slots[PairSlot.ORIGIN + i]
-            force[i] = record[WheelOut.FX + i]
-            torque[i] = record[WheelOut.MX + i]
-        _apply_with_reaction_nb(
-            force, torque, point, b, support, cdof, subtree_com, body_parentid, body_rootid,
-            body_dofnum, body_dofadr, dof_parentid, qfrc,
-        )  # fmt: skip
+        if motion >= 0:
+            _apply_moved_nb(
+                record, 0, origin, frame, reaction, b, support, cdof, subtree_com,
+                body_parentid, body_rootid, body_dofnum, body_dofadr, dof_parentid, qfrc,
+            )  # fmt: skip
+        else:
+            for i in range(3):
+                point[i] = record[WheelOut.PX + i] + slots[PairSlot.ORIGIN + i]
+                force[i] = record[WheelOut.FX + i]
+                torque[i] = record[WheelOut.MX + i]
+            _apply_with_reaction_nb(
+                force, torque, point, b, support, cdof, subtree_com, body_parentid,
+                body_rootid, body_dofnum, body_dofadr, dof_parentid, qfrc,
+            )  # fmt: skip
         if slots[PairSlot.FLANGE] != 0.0:
             fy = flange_force_nb(centre[1], contact)
             if fy != 0.0:
                 force[0], force[1], force[2] = 0.0, fy, 0.0
+                if motion >= 0:
+                    vector_to_track_nb(frame, force, 0)
                 torque[0] = torque[1] = torque[2] = 0.0
                 for i in range(3):
                     point[i] = xpos[b, i]

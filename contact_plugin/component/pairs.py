@@ -35,6 +35,13 @@ the block's "extra" part (``BlockHeader.EXTRA_SIZE`` numbers; ``PairSlot.PROFILE
 holds r0 and kappa (``profiles.kinematics.creep_params``), and the kernel evaluates it with
 ``contact_plugin.component.profile_law`` (several contact points, no flange spring).
 
+A pair may carry a support-motion table (``WheelPair.motion``, ``SupportMotion``;
+``contact_plugin.geometry.support_motion``): its rail or roller displaced from its nominal place
+(lateral and vertical offsets, roll and yaw, and a frame yaw rate), evaluated by the kernel at
+``mjData.time``. The table sits in the extra part (``PairSlot.MOTION``, ``MOTION_SIZE``; -1 and
+0 without one; pairs given the same array share it), with the abscissa ``u = MOTION_PHASE +
+MOTION_RATE * t``. Without a table the kernel runs exactly as before the channel existed.
+
 A pair is one wheel of a wheelset body (``side`` 0 right at y = -a0, 1 left) on a support: the
 world (rails, or the ideal rollers of the paper, whose surface velocity is analytic). Each pair
 stores the track-frame origin of its wheelset (the nominal centre, world [m]), so a wheelset
@@ -58,14 +65,20 @@ from contact_plugin.errors import ContactInputError
 from contact_plugin.geometry.exact import N_GEOM, GeometryParam
 from contact_plugin.geometry.exact import N_OUT as N_GEOMETRY_OUT
 from contact_plugin.geometry.profiles.setup import MAX_CONTACTS, ProfileSlot
+from contact_plugin.geometry.support_motion import (
+    MOTION_HEADER,
+    N_MOTION_COLUMNS,
+    N_MOTION_FRAME,
+    MotionHeader,
+)
 from contact_plugin.mechanics.creep import MODEL_USER
 from contact_plugin.mechanics.hertz_table import hertz_table
 
 BLOCK_NAME = "wheelset_mj_contact"
 BLOCK_MAGIC = 917305411.0
 # 2: law slots (PairSlot.LAW, ContactParam.POLACH_*, USER_LAW), scratch; 3: found by name, with
-# its userdata start in the header
-BLOCK_VERSION = 3.0
+# its userdata start in the header; 4: the support-motion channel (PairSlot.MOTION*)
+BLOCK_VERSION = 4.0
 WORLD = -1
 
 
@@ -103,9 +116,13 @@ class PairSlot(IntEnum):
     CONTACT_RECORDS = 12  # address of the pair's contact region in the block's userdata, -1: none
     LAW = 13  # block offset of the pair's law data (the table law's table), -1: none
     LAW_SIZE = 14  # its length
+    MOTION = 15  # block offset of the pair's support-motion table, -1: the support stays put
+    MOTION_SIZE = 16  # its length
+    MOTION_RATE = 17  # du/dt of the table's abscissa u (V [m/s] for a table in distance)
+    MOTION_PHASE = 18  # u at t = 0 (the wheel's distance along the track [m], or 0 [s])
 
 
-PAIR_SLOTS = PairSlot.LAW_SIZE + 1
+PAIR_SLOTS = PairSlot.MOTION_PHASE + 1
 GEOMETRY_START = PAIR_SLOTS
 CONTACT_START = GEOMETRY_START + N_GEOM
 PAIR_STRIDE = CONTACT_START + N_CONTACT
@@ -126,9 +143,11 @@ class Scratch(IntEnum):
     GEO = 27  # (N_GEOMETRY_OUT,) one contact row (GeometryOut)
     ROWS = 27 + N_GEOMETRY_OUT  # (MAX_CONTACTS, N_GEOMETRY_OUT) profile contact rows
     LOCAL = 27 + N_GEOMETRY_OUT * (1 + MAX_CONTACTS)  # (N_CONTACT,) one contact's settings
+    MOTION = 27 + N_GEOMETRY_OUT * (1 + MAX_CONTACTS) + N_CONTACT  # (N_MOTION_FRAME,) support
+    REACTION = 27 + N_GEOMETRY_OUT * (1 + MAX_CONTACTS) + N_CONTACT + N_MOTION_FRAME  # (18,)
 
 
-SCRATCH_SIZE = Scratch.LOCAL + N_CONTACT
+SCRATCH_SIZE = Scratch.REACTION + 18  # a moved support: reaction (S) and wheel (T) point, F, M
 
 
 class DriveSlot(IntEnum):
@@ -165,6 +184,23 @@ class WheelPair:
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)  # nominal centre, world [m]
     flange: bool = False
     profile: np.ndarray | None = None  # packed profile table: a profile pair (module docstring)
+    motion: SupportMotion | None = None  # the support displaced over time (None: it stays put)
+
+
+@dataclass(frozen=True)
+class SupportMotion:
+    """A pair's support displaced from its nominal place (``geometry.support_motion``).
+
+    ``table``: ``support_motion.pack_motion``'s packed channels against an abscissa u;
+    ``rate`` = du/dt and ``phase`` = u at t = 0, so the kernel evaluates the table at
+    ``u = phase + rate * mjData.time`` (a table in distance along the track [m]: ``rate`` the
+    speed V [m/s], ``phase`` the wheel's distance at t = 0; a table in time: rate 1, phase 0).
+    Pairs given the same table array share one copy in the block.
+    """
+
+    table: np.ndarray
+    rate: float = 1.0
+    phase: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -264,7 +300,10 @@ def pack_block(
     if not pairs:
         raise ContactInputError("contact pairs: at least one wheel-support pair is needed")
     laws = _law_data(pairs)
-    extra = np.concatenate([_profile_extra(pairs), *(data for data, _ in laws)])
+    motions = _motion_data(pairs)
+    extra = np.concatenate(
+        [_profile_extra(pairs), *(data for data, _ in laws), *(data for data, _ in motions)]
+    )
     n_regions = sum(1 for p in pairs if p.profile is not None)
     base = HEADER_SIZE + PAIR_STRIDE * len(pairs) + DRIVE_STRIDE * len(drives)
     block = np.zeros(base + extra.size)
@@ -311,6 +350,11 @@ def pack_block(
         row[CONTACT_START:PAIR_STRIDE] = pair.setup.contact
         row[PairSlot.PROFILE : PairSlot.LAW_SIZE + 1] = -1.0
         row[PairSlot.PROFILE_SIZE] = row[PairSlot.HERTZ_SIZE] = row[PairSlot.LAW_SIZE] = 0.0
+        row[PairSlot.MOTION] = -1.0
+        row[PairSlot.MOTION_SIZE] = row[PairSlot.MOTION_RATE] = row[PairSlot.MOTION_PHASE] = 0.0
+        if pair.motion is not None:
+            row[PairSlot.MOTION_RATE] = pair.motion.rate
+            row[PairSlot.MOTION_PHASE] = pair.motion.phase
         law = pair.setup.user_law if creep_law is None else creep_law
         if law is not None:
             row[CONTACT_START + ContactParam.MODEL] = MODEL_USER
@@ -322,6 +366,12 @@ def pack_block(
             row = block[HEADER_SIZE + k * PAIR_STRIDE : HEADER_SIZE + (k + 1) * PAIR_STRIDE]
             row[PairSlot.LAW] = offset
             row[PairSlot.LAW_SIZE] = data.size
+        offset += data.size
+    for data, users in motions:
+        for k in users:
+            row = block[HEADER_SIZE + k * PAIR_STRIDE : HEADER_SIZE + (k + 1) * PAIR_STRIDE]
+            row[PairSlot.MOTION] = offset
+            row[PairSlot.MOTION_SIZE] = data.size
         offset += data.size
     drives_start = HEADER_SIZE + PAIR_STRIDE * len(pairs)
     for k, drive in enumerate(drives):
@@ -349,6 +399,51 @@ def _law_data(pairs: Sequence[WheelPair]) -> list[tuple[np.ndarray, list[int]]]:
         else:
             found.append((data, [k]))
     return found
+
+
+def _motion_data(pairs: Sequence[WheelPair]) -> list[tuple[np.ndarray, list[int]]]:
+    """Each distinct support-motion table of ``pairs`` (an array object stored once) and the
+    pairs that read it; every table checked against its header and every rate and phase
+    finite (one-line errors)."""
+    found: list[tuple[np.ndarray, list[int]]] = []
+    for k, pair in enumerate(pairs):
+        if pair.motion is None:
+            continue
+        table = pair.motion.table
+        _check_motion(k, pair.motion)
+        for known, users in found:
+            if known is table:
+                users.append(k)
+                break
+        else:
+            found.append((table, [k]))
+    return [(np.asarray(t, dtype=float), users) for t, users in found]
+
+
+def _check_motion(k: int, motion: SupportMotion) -> None:
+    table = np.asarray(motion.table, dtype=float)
+    for name, value in (("rate", motion.rate), ("phase", motion.phase)):
+        if not np.isfinite(value):
+            raise ContactInputError(
+                f"contact pair {k}: support motion {name} must be finite, got {value!r}"
+            )
+    if table.ndim != 1 or table.size < MOTION_HEADER:
+        raise ContactInputError(
+            f"contact pair {k}: support motion table must be support_motion.pack_motion's 1-D "
+            f"table, got shape {table.shape}"
+        )
+    n = table[MotionHeader.N_SAMPLES]
+    if not (
+        n >= 2 and float(n).is_integer() and table.size == MOTION_HEADER + n * N_MOTION_COLUMNS
+    ):
+        raise ContactInputError(
+            f"contact pair {k}: support motion table of {table.size} numbers does not hold the "
+            f"{n:g} samples its header declares (pack it with support_motion.pack_motion)"
+        )
+    if not (np.all(np.isfinite(table)) and table[MotionHeader.DU] > 0.0):
+        raise ContactInputError(
+            f"contact pair {k}: support motion table must be finite with a step du > 0"
+        )
 
 
 def _profile_extra(pairs: Sequence[WheelPair]) -> np.ndarray:

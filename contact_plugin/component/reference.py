@@ -11,16 +11,24 @@ block (``pairs.BLOCK_NAME``, found by name) with wheel body b:
 1. pose: centre ``xpos[b] - origin``, rotation ``xmat[b]`` (world <- body); twist from
    ``mj_objectVelocity(..., mjOBJ_BODY, b, flg_local=0)``: [angular, linear] at the body
    origin in world axes; the linear one minus the frame speed along x;
-2. a roller on its own hinge (``PairSlot.SUPPORT_DOF``): the roller turns at ``Omega``
+2. a moved support (``PairSlot.MOTION``: ``geometry.support_motion``): the support frame S of
+   the table at ``u = phase + rate t`` (scipy's Hermite spline and rotation,
+   ``support_frame_ref``); the wheel state relative to it, in S axes, by matrix products:
+   ``c_S = R_s^T (c - d)``, ``R_S = R_s^T R``, ``v_S = R_s^T (v - d' - w x (c - d) - Omega e_z
+   x (c - x_pivot e_x))``, ``omega_S = R_s^T (omega - w - Omega e_z)``; after the contact law
+   the records' points ``d + R_s p`` and vectors ``R_s F`` are the track frame's, the wheel
+   takes those and a roller body the S values (its nominal body stands for the moved one);
+3. a roller on its own hinge (``PairSlot.SUPPORT_DOF``): the roller turns at ``Omega``
    (its ``qvel``) instead of the ideal ``-V kappa``; the wheel's twist relative to the roller
    gains the rigid rotation ``(-V kappa - Omega)`` about the roller axis (+y through
    x = 0, z = -r0 - 1/kappa of the track frame): angular ``+= s y``, linear at the centre
    ``+= s y x (c - a)`` with ``a`` a point of the axis;
-3. the contact law fills the pair's record (warm start updated), the force F at its world
+4. the contact law fills the pair's record (warm start updated), the force F at its world
    point and the spin moment M go to ``qfrc_passive`` by ``mj_applyFT`` on b, and their
    negatives on the support body (a roller), if any;
-4. the flange pair adds ``(0, f(v), 0)`` at the wheel body's origin;
-5. each drive adds ``clip(kp (w_ref - w) + ki (theta_ref(t) - theta), -limit, limit)`` on its
+5. the flange pair adds ``(0, f(v), 0)`` (``R_s`` of it on a moved support) at the wheel
+   body's origin;
+6. each drive adds ``clip(kp (w_ref - w) + ki (theta_ref(t) - theta), -limit, limit)`` on its
    hinge and records it.
 
 Slow (Python per pair and step); ``tests/contact_plugin/test_reference_kernel.py`` holds the
@@ -69,6 +77,7 @@ from contact_plugin.geometry.contact import wheel_contact
 from contact_plugin.geometry.exact import N_OUT as N_GEOMETRY_OUT
 from contact_plugin.geometry.exact import GeometryParam
 from contact_plugin.geometry.profiles.setup import MAX_CONTACTS
+from contact_plugin.geometry.support_motion import MotionFrame, support_frame_ref
 
 
 def _body_state(
@@ -139,7 +148,7 @@ def _pair(
     own: np.ndarray,
     user: np.ndarray,
 ) -> None:
-    """Steps 1-4 of the module docstring for one pair (``own``: its userdata slice)."""
+    """Steps 1-5 of the module docstring for one pair (``own``: its userdata slice)."""
     geometry = slots[GEOMETRY_START:CONTACT_START]
     contact = slots[CONTACT_START:PAIR_STRIDE]
     body, side = int(slots[PairSlot.WHEEL_BODY]), int(slots[PairSlot.SIDE])
@@ -148,6 +157,9 @@ def _pair(
     centre, rot, linvel, angvel = _body_state(
         model, data, body, origin, float(contact[ContactParam.FRAME_SPEED])
     )
+    moved = _Moved.of(block, slots, float(data.time))
+    if moved is not None:
+        centre, rot, linvel, angvel = moved.into(centre, rot, linvel, angvel)
     support_dof = int(slots[PairSlot.SUPPORT_DOF])
     if support_dof >= 0:
         kappa = float(geometry[GeometryParam.KAPPA])
@@ -171,8 +183,16 @@ def _pair(
             block[hertz : hertz + int(slots[PairSlot.HERTZ_SIZE])],
             np.zeros((MAX_CONTACTS, N_GEOMETRY_OUT)), np.zeros(N_CONTACT), region, record,
         )  # fmt: skip
+        if moved is not None:
+            moved.back(record)
         for j in range(n):
             row = region[1 + j * N_CONTACT_OUTPUTS : 1 + (j + 1) * N_CONTACT_OUTPUTS]
+            if moved is not None:
+                if row[ContactOut.N] > 0.0:
+                    moved.apply(model, data, row, origin, body, support)
+                else:
+                    moved.back(row)
+                continue
             if row[ContactOut.N] <= 0.0:
                 continue
             point = row[ContactOut.PX : ContactOut.PX + 3] + origin
@@ -187,17 +207,90 @@ def _pair(
     )  # fmt: skip
     contact_law_nb(geo, geometry, contact, law, centre, linvel, angvel, record)
     record[WheelOut.ITER] = iters
-    point = record[WheelOut.PX : WheelOut.PX + 3] + origin
-    force = np.array(record[WheelOut.FX : WheelOut.FX + 3])
-    torque = np.array(record[WheelOut.MX : WheelOut.MX + 3])
-    _apply(model, data, force, torque, point, body, support)
+    if moved is not None:
+        moved.apply(model, data, record, origin, body, support)
+    else:
+        point = record[WheelOut.PX : WheelOut.PX + 3] + origin
+        force = np.array(record[WheelOut.FX : WheelOut.FX + 3])
+        torque = np.array(record[WheelOut.MX : WheelOut.MX + 3])
+        _apply(model, data, force, torque, point, body, support)
     if slots[PairSlot.FLANGE] != 0.0:
         fy = flange_force(float(centre[1]), contact)
         if fy != 0.0:
+            flange = np.array([0.0, fy, 0.0])
+            if moved is not None:
+                flange = moved.rot @ flange
             mujoco.mj_applyFT(
-                model, data, np.array([0.0, fy, 0.0]), np.zeros(3), np.array(data.xpos[body]),
-                body, data.qfrc_passive,
+                model, data, flange, np.zeros(3), np.array(data.xpos[body]), body,
+                data.qfrc_passive,
             )  # fmt: skip
+
+
+class _Moved:
+    """The support frame of a pair with a support-motion table at one instant (step 2)."""
+
+    def __init__(self, frame: np.ndarray) -> None:
+        self.d = np.array(frame[MotionFrame.D : MotionFrame.D + 3])
+        self.rot = np.array(frame[MotionFrame.R : MotionFrame.R + 9]).reshape(3, 3)
+        self.d_rate = np.array(frame[MotionFrame.V : MotionFrame.V + 3])
+        self.w = np.array(frame[MotionFrame.W : MotionFrame.W + 3])
+        self.omega = float(frame[MotionFrame.OMEGA])
+        self.pivot = np.array([float(frame[MotionFrame.PIVOT_X]), 0.0, 0.0])
+
+    @classmethod
+    def of(cls, block: np.ndarray, slots: np.ndarray, time: float) -> _Moved | None:
+        start = int(slots[PairSlot.MOTION])
+        if start < 0:
+            return None
+        table = block[start : start + int(slots[PairSlot.MOTION_SIZE])]
+        rate = float(slots[PairSlot.MOTION_RATE])
+        u = float(slots[PairSlot.MOTION_PHASE]) + rate * time
+        return cls(support_frame_ref(table, u, rate))
+
+    def into(
+        self, centre: np.ndarray, rot: np.ndarray, linvel: np.ndarray, angvel: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        ez = np.array([0.0, 0.0, 1.0])
+        rel = centre - self.d
+        v_support = (
+            self.d_rate + np.cross(self.w, rel) + self.omega * np.cross(ez, centre - self.pivot)
+        )
+        rt = self.rot.T
+        return (
+            rt @ rel,
+            rt @ rot,
+            rt @ (linvel - v_support),
+            rt @ (angvel - self.w - self.omega * ez),
+        )
+
+    def back(self, row: np.ndarray) -> None:
+        """A record's point and vectors from S to T, in place."""
+        px = slice(WheelOut.PX, WheelOut.PX + 3)
+        row[px] = self.d + self.rot @ row[px]
+        for col in (WheelOut.FX, WheelOut.MX, WheelOut.NX):
+            row[col : col + 3] = self.rot @ row[col : col + 3]
+
+    def apply(
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        row: np.ndarray,
+        origin: np.ndarray,
+        wheel: int,
+        support: int,
+    ) -> None:
+        """The wheel takes the record's T force at its T point; a roller body the reaction in
+        S at the S point."""
+        point_s = row[WheelOut.PX : WheelOut.PX + 3] + origin
+        force_s = np.array(row[WheelOut.FX : WheelOut.FX + 3])
+        torque_s = np.array(row[WheelOut.MX : WheelOut.MX + 3])
+        self.back(row)
+        point = row[WheelOut.PX : WheelOut.PX + 3] + origin
+        force = np.array(row[WheelOut.FX : WheelOut.FX + 3])
+        torque = np.array(row[WheelOut.MX : WheelOut.MX + 3])
+        mujoco.mj_applyFT(model, data, force, torque, point, wheel, data.qfrc_passive)
+        if support >= 0:
+            mujoco.mj_applyFT(model, data, -force_s, -torque_s, point_s, support, data.qfrc_passive)
 
 
 __all__ = ["reference_passive"]

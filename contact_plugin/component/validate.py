@@ -6,10 +6,11 @@ problem (``PROBLEMS``): the header's counts are whole numbers >= 0 whose pairs, 
 extra part fit the numeric element, and whose userdata region fits ``nuserdata``; per pair the
 wheel and support bodies are bodies of the model (not the world), the side and flange flags 0
 or 1, the roller's hinge a dof, the origin finite, the profile, Hertz and law tables inside
-the block's extra part, the contact region inside the block's userdata, the geometry and creep
-law codes known, the FASTSIM grid within 1..1000 per side, and a user law's address one
-registered in this process (``law_registry``); per drive the hinge's qpos and dof addresses
-inside ``nq`` and ``nv`` and finite gains with a limit > 0.
+the block's extra part, the contact region inside the block's userdata, a support-motion table
+inside the extra part with a header matching its size (finite u0 and pivot, du > 0) and a finite
+rate and phase, the geometry and creep law codes known, the FASTSIM grid within 1..1000 per
+side, and a user law's address one registered in this process (``law_registry``); per drive
+the hinge's qpos and dof addresses inside ``nq`` and ``nv`` and finite gains with a limit > 0.
 
 The native callback runs it on every call before the kernel (a few comparisons per pair) and
 leaves a model with a problem untouched; ``check_block(model)`` raises the problem as one line.
@@ -41,6 +42,7 @@ from contact_plugin.component.pairs import (
 from contact_plugin.component.profile_law import CONTACT_REGION
 from contact_plugin.errors import ContactInputError
 from contact_plugin.geometry.contact import MODEL_EXACT, MODEL_PAPER
+from contact_plugin.geometry.support_motion import MOTION_HEADER, N_MOTION_COLUMNS, MotionHeader
 from contact_plugin.kernel_cache import njit
 from contact_plugin.mechanics.creep import MODEL_FASTRIP, MODEL_USER
 
@@ -64,6 +66,9 @@ PROBLEMS = (
     "a pair's user-law address was not registered in this process",
     "a drive's hinge is not a joint of the model",
     "a drive's gains are not finite or its torque limit not > 0",
+    "a pair's support-motion table lies outside the block's extra part or its header does not "
+    "match its size",
+    "a pair's support-motion rate or phase is not finite",
 )
 
 
@@ -76,6 +81,26 @@ def _whole(x):
 def _inside(start, size, low, high):
     """``[start, start + size)`` within ``[low, high)``, both whole."""
     return _whole(start) and _whole(size) and size > 0 and start >= low and start + size <= high
+
+
+@njit(cache=True)
+def _motion_fits(block, start, size, low, high):
+    """A support-motion table at ``start`` of ``size`` numbers inside ``[low, high)`` whose
+    header declares n >= 2 samples of exactly that size, a finite u0 and pivot and du > 0 (its
+    values are checked finite when packed)."""
+    if not _inside(start, size, low, high) or size < MOTION_HEADER:
+        return False
+    s = int(start)
+    n = block[s + MotionHeader.N_SAMPLES]
+    if not (_whole(n) and n >= 2 and MOTION_HEADER + n * N_MOTION_COLUMNS == size):
+        return False
+    du = block[s + MotionHeader.DU]
+    return (
+        math.isfinite(block[s + MotionHeader.U0])
+        and math.isfinite(du)
+        and du > 0.0
+        and math.isfinite(block[s + MotionHeader.PIVOT_X])
+    )
 
 
 @njit(cache=True)
@@ -126,6 +151,15 @@ def block_problem_nb(block, nbody, nv, nq, nuserdata):
                 return 11
         elif row[PairSlot.LAW_SIZE] != 0.0:
             return 11
+        if row[PairSlot.MOTION] != -1.0:
+            if not _motion_fits(block, row[PairSlot.MOTION], row[PairSlot.MOTION_SIZE], base, size):
+                return 17
+        elif row[PairSlot.MOTION_SIZE] != 0.0:
+            return 17
+        if not (
+            math.isfinite(row[PairSlot.MOTION_RATE]) and math.isfinite(row[PairSlot.MOTION_PHASE])
+        ):
+            return 18
         model, geometry = contact[ContactParam.MODEL], contact[ContactParam.GEOMETRY_MODEL]
         if not (_whole(model) and 0 <= model <= MODEL_FASTRIP):
             return 12

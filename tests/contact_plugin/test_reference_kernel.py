@@ -2,7 +2,9 @@
 own kinematics and ``mj_applyFT``, no code of the kernel's body-state and Jacobian path) on the
 four model kinds it serves: the single wheelset (track and rollers), the bogie, a driven roller
 rig (rollers on hinges, PI drives) and profile pairs (S1002/UIC60), plus a model of a user's
-own (a wheel on a roller, ``examples/wheel_on_roller.py``).
+own (a wheel on a roller, ``examples/wheel_on_roller.py``), and each of them on moved supports
+(``contact_plugin.geometry.support_motion``: rails, ideal rollers, profile pairs and a roller
+body taking the reaction, every channel and a frame yaw moving).
 
 At three states along a kernel-driven run, one ``mj_forward`` with the kernel installed and one
 without a callback followed by ``reference_passive`` give the same ``qfrc_passive`` and the same
@@ -105,7 +107,55 @@ def _wheel_on_roller() -> tuple[mujoco.MjModel, mujoco.MjData]:
     return model, data
 
 
+def _motion(seed: int, scale: float = 1.0) -> cp.SupportMotion:
+    """A support wandering by a fraction of a mm and mrad along 20 m (a sample a metre),
+    played at 30 m/s, with a frame yaw (a curvature of up to 1e-3 1/m about x = 0.4 m)."""
+    rng = np.random.default_rng(seed)
+    n = 21
+    table = cp.pack_motion(
+        -0.5, 1.0, *(scale * rng.normal(0, sd, n) for sd in (3e-4, 3e-5, 1e-4, 3e-4)),
+        frame_yaw=scale * rng.normal(0, 1e-3, n), pivot_x=0.4,
+    )  # fmt: skip
+    return cp.SupportMotion(table, rate=30.0, phase=0.1)
+
+
+def _moved(name: str, support: str) -> tuple[mujoco.MjModel, mujoco.MjData]:
+    """The single wheelset with each wheel's support moving (``geometry.support_motion``)."""
+    from tests.contact_plugin.geometry.test_support_motion import _scene
+
+    model, data = _scene(name, support, (_motion(1), _motion(2)))
+    data.qpos[1] += 1.5e-3
+    data.qvel[3] = 0.05
+    return model, data
+
+
+def _moved_roller() -> tuple[mujoco.MjModel, mujoco.MjData]:
+    """The user's wheel on its roller body, the roller moving: the reaction on a moved body."""
+    import dataclasses
+
+    spec = importlib.util.spec_from_file_location("ex", ROOT / "examples" / "wheel_on_roller.py")
+    ex = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(ex)
+    setup = cp.build_contact_setup(
+        ex.contact_params(), ex.SPEED, cp.CreepModel.SATURATED, flange=False
+    )
+    pair = cp.WheelPair("wheel", 0, setup, "roller", (0.0, 0.0, ex.CENTRE_Z))
+    pair = dataclasses.replace(pair, motion=_motion(3, scale=0.1))  # one wheel: no roll dof
+    drive = cp.RollerDrive(
+        "roller", kp=2e4, ki=2e5, torque_limit=5e4, speed_ref=-ex.SPEED / ex.R_ROLLER
+    )
+    model = cp.declare_pairs(mujoco.MjSpec.from_string(ex.MJCF), [pair], [drive])
+    data = mujoco.MjData(model)
+    data.qpos[model.joint("lift").qposadr[0]] = setup.static_vertical
+    data.qvel[model.joint("roller").dofadr[0]] = -ex.SPEED / ex.R_ROLLER
+    return model, data
+
+
 CASES: dict[str, Callable[[], tuple[mujoco.MjModel, mujoco.MjData]]] = {
+    "moved-track": lambda: _moved("reference", "track"),
+    "moved-rollers": lambda: _moved("reference", "rollers"),
+    "moved-profiles": lambda: _moved("s1002_uic60", "track"),
+    "moved-roller-body": _moved_roller,
     "wheelset-track": lambda: _simulation("reference", "track"),
     "wheelset-rollers": lambda: _simulation("reference", "rollers"),
     "bogie": lambda: _vehicle("bogie"),
