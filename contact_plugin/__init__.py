@@ -52,6 +52,7 @@ if TYPE_CHECKING:
     from contact_plugin.component.pairs import USERDATA_PER_PAIR as USERDATA_PER_PAIR
     from contact_plugin.component.pairs import BlockHeader as BlockHeader
     from contact_plugin.component.pairs import DriveSlot as DriveSlot
+    from contact_plugin.component.pairs import PairSlot as PairSlot
     from contact_plugin.component.pairs import RollerDrive as RollerDrive
     from contact_plugin.component.pairs import SupportMotion as SupportMotion
     from contact_plugin.component.pairs import WheelPair as WheelPair
@@ -185,6 +186,7 @@ _FACE: dict[str, tuple[str, str]] = {
     "pair_block": ("contact_plugin.component.pairs", "pair_block"),
     "WheelPair": ("contact_plugin.component.pairs", "WheelPair"),
     "RollerDrive": ("contact_plugin.component.pairs", "RollerDrive"),
+    "PairSlot": ("contact_plugin.component.pairs", "PairSlot"),
     "SupportMotion": ("contact_plugin.component.pairs", "SupportMotion"),
     "wheelset_pairs": ("contact_plugin.component.pairs", "wheelset_pairs"),
     "declare_pairs": ("contact_plugin.component.pairs", "declare_pairs"),
@@ -332,6 +334,7 @@ __all__ = [
     "POLACH_SETS",
     "POLACH_WET",
     "PROFILE_KEYS",
+    "PairSlot",
     "ParameterError",
     "PolachParameters",
     "ProfileContactSetup",

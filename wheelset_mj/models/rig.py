@@ -52,6 +52,7 @@ from contact_plugin import (
 from wheelset_mj.config.params import Params, SupportKind
 from wheelset_mj.config.rig import DriveKind, RigParams
 from wheelset_mj.models.builder import ROLLER_BODY, WHEELSET_BODY, BuiltModel, build_spec
+from wheelset_mj.track.support import PairMotion, moved_pairs
 
 AXLE_MOTOR = "axle_motor"
 SHAFT_BODY = "roller_shaft"
@@ -238,6 +239,7 @@ def build_scene(
     speed: float,
     axle_motor: bool = False,
     profile: np.ndarray | None = None,
+    motion: PairMotion | None = None,
 ) -> tuple[BuiltModel, RigLayout | None]:
     """The scene of ``params`` with its contact pairs (and roller drives) declared; the layout
     of the driven rollers, or None for rails and the ideal rig. ``profile``: the packed
@@ -245,8 +247,10 @@ def build_scene(
     spring; ``wheelset_mj.sim.profile_contact``); on a driven rig each profile pair's support
     is its roller body, whose real spin enters the relative velocity of every contact point
     and which receives each point's reaction (``contact_plugin.component.native``, step 4).
-    The roller axis is placed at ``z = -R0 - r_r`` with R0 the pair geometry's nominal radius
-    (``GeometryParam.R0``), the axis the contact kernel turns the support about."""
+    ``motion``: the pairs' supports moved (``wheelset_mj.track.support``, e.g. the rollers
+    playing back a track's irregularity). The roller axis is placed at ``z = -R0 - r_r`` with
+    R0 the pair geometry's nominal radius (``GeometryParam.R0``), the axis the contact kernel
+    turns the support about."""
     spec = build_spec(params, dt)
     if axle_motor:
         add_axle_motor(spec)
@@ -264,7 +268,7 @@ def build_scene(
             for side in (0, 1)
         ]  # fmt: skip
         drives = _drives(params, joints, speed)
-        model = declare_pairs(spec, pairs, drives)
+        model = declare_pairs(spec, moved_pairs(pairs, motion), drives)
         ids = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, j) for j in joints]
         rig = params.rig_or_ideal
         layout = RigLayout(
@@ -278,7 +282,8 @@ def build_scene(
             n_drives=len(drives),
         )
     else:
-        model = declare_pairs(spec, wheelset_pairs(WHEELSET_BODY, setup, profile=profile))
+        pairs = moved_pairs(wheelset_pairs(WHEELSET_BODY, setup, profile=profile), motion)
+        model = declare_pairs(spec, pairs)
     body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, WHEELSET_BODY)
     roller_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, ROLLER_BODY)
     roller_mocap = int(model.body_mocapid[roller_id]) if roller_id >= 0 else -1

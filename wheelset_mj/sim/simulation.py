@@ -55,18 +55,22 @@ import numpy as np
 
 from contact_plugin import (
     POLACH_DRY,
+    BlockHeader,
     ContactInputError,
     ContactParam,
     ContactSetup,
     CreepModel,
     GeometryModel,
+    PairSlot,
     PolachParameters,
     ProfileContactSetup,
+    SupportKind,
     UserLaw,
     build_contact_setup,
     constrained_pose,
     declare_pairs,
     install_native,
+    pair_block,
     pair_contact,
     pair_records,
     user_law,
@@ -76,7 +80,7 @@ from contact_plugin import (
 from wheelset_mj.config.params import Params
 from wheelset_mj.config.run import RunConfig
 from wheelset_mj.dofs import Dof
-from wheelset_mj.errors import NumericalError, ScenarioError, parse_choice
+from wheelset_mj.errors import NumericalError, ParameterError, ScenarioError, parse_choice
 from wheelset_mj.models.builder import (
     ROLLER_BODY,
     WHEELSET_BODY,
@@ -108,6 +112,8 @@ from wheelset_mj.sim.timestep import (
 )
 from wheelset_mj.sim.vehicle_run import VehicleRun, leading_pose_series
 from wheelset_mj.sim.vehicle_series import VehicleLayout, VehicleSamples, bytes_per_sample
+from wheelset_mj.track.irregularity import TrackIrregularity
+from wheelset_mj.track.support import PairMotion, RailExcitation, moved_pairs, retime
 from wheelset_mj.vehicles.build import build_vehicle
 from wheelset_mj.vehicles.data import VehicleData, load_vehicle
 from wheelset_mj.vehicles.user_model import UserModel, build_user_model
@@ -192,6 +198,11 @@ class Simulation:
     or "euler" are first order in dt for the contact forces, which they treat explicitly (a
     growth rate near the critical speed is biased by O(dt)); "rk4" is fourth order at four
     contact evaluations per step; the time-step guard scales with each one's stability region.
+    ``irregularity``: a track irregularity (``wheelset_mj.track``) that moves every wheel's
+    rail (on track) or roller pair (on a rig, which plays it back: alignment, level and cross
+    level, no gauge) under it, at its distance ``irregularity_start + V t + x`` [m]
+    (``wheelset_mj.track.support``); it must cover the run, and no rail may move more than the
+    flange clearance laterally (nor a roller more than its radius).
     """
 
     def __init__(
@@ -213,6 +224,8 @@ class Simulation:
         vehicle: VehicleData | UserModel | str | None = None,
         check_rollers: bool = True,
         integrator: Integrator | str = Integrator.IMPLICITFAST,
+        irregularity: TrackIrregularity | None = None,
+        irregularity_start: float = 0.0,
     ) -> None:
         if not (isinstance(speed, int | float) and math.isfinite(speed) and speed > 0.0):
             raise ScenarioError(f"speed must be a finite number > 0 [m/s], got {speed!r}")
@@ -239,6 +252,8 @@ class Simulation:
             _check_profile_options(compiled)
             flange = False
         self.integrator = parse_choice(Integrator, integrator, "integrator", ScenarioError)
+        self.excitation = _excitation(params, self.speed, irregularity, irregularity_start)
+        motion = None if self.excitation is None else self.excitation.moved
         self.step_limit = stable_time_step(params, self.speed, flange, self.integrator)
         if dt is None:
             self.dt = self.step_limit.default
@@ -277,7 +292,7 @@ class Simulation:
         self._check_sliding = axle_motor or is_driven(params)  # sim.sliding: status "sliding"
         self.fleet: VehicleRun | None = None  # a vehicle of several bodies
         if self.vehicle_data is not None:
-            self.fleet = self._build_vehicle(self.vehicle_data, check_rollers, profiles)
+            self.fleet = self._build_vehicle(self.vehicle_data, check_rollers, profiles, motion)
             self.step_limit = self._step_limit_at(self.speed)  # the whole model's
             self.dt = self.step_limit.default if dt is None else self.step_limit.check(float(dt))
             self.fleet.built.model.opt.timestep = self.dt
@@ -291,12 +306,12 @@ class Simulation:
         elif axle_motor or is_driven(params):
             table = None if self.profile is None else self.profile.table
             self.built, layout = build_scene(
-                params, self.dt, self.setup, self.speed, axle_motor, profile=table
+                params, self.dt, self.setup, self.speed, axle_motor, profile=table, motion=motion
             )
             self.rig = None if layout is None else DrivenRig(self.built.model, layout)
         else:
             profile = None if self.profile is None else self.profile.table
-            self.built = _build_with_pairs(params, self.dt, self.setup, profile)
+            self.built = _build_with_pairs(params, self.dt, self.setup, profile, motion)
         self.model = self.built.model
         self.model.opt.integrator = self.integrator.mujoco
         self.data = mujoco.MjData(self.model)
@@ -320,6 +335,7 @@ class Simulation:
         vehicle: VehicleData | UserModel,
         check_rollers: bool,
         profiles: ProfileContactSetup | None,
+        motion: PairMotion | None = None,
     ) -> VehicleRun:
         """Compile ``vehicle`` with this simulation's contact settings on every wheelset (its
         dicone pairs, or its profile pairs with its own static sink)."""
@@ -348,10 +364,12 @@ class Simulation:
 
         try:
             if isinstance(vehicle, UserModel):
-                built = build_user_model(vehicle, self.params, self.dt, setup_for, check_rollers)
+                built = build_user_model(
+                    vehicle, self.params, self.dt, setup_for, check_rollers, motion
+                )
             else:
                 built = build_vehicle(
-                    vehicle, self.params, self.dt, setup_for, self.speed, check_rollers
+                    vehicle, self.params, self.dt, setup_for, self.speed, check_rollers, motion
                 )
         except ContactInputError as exc:
             raise ScenarioError(str(exc)) from None
@@ -511,6 +529,8 @@ class Simulation:
                 f"{MAX_STEPS:.0e} (about 9 h of wall time at ~3e4 steps/s); raise dt (the "
                 f"default is {self.step_limit.default:g} s) or shorten the run"
             )
+        if self.excitation is not None:
+            self.excitation.check_reach(self._pair_x(), duration)
         if speed_profile is not None and self.vehicle is not None:
             raise ScenarioError(
                 "speed_profile prescribes V(t) and vehicle_mass makes V follow the forces: "
@@ -676,8 +696,19 @@ class Simulation:
         else:
             self.data.qvel[Dof.SPIN] += (v - old) / self.params.wheelset.rolling_radius
 
+    def _pair_x(self) -> list[float]:
+        """Each pair's nominal place along the vehicle (its origin's x) [m]."""
+        block = pair_block(self.model)
+        stride = int(block[BlockHeader.PAIR_STRIDE])
+        start = len(BlockHeader) + PairSlot.ORIGIN
+        return [float(block[start + k * stride]) for k in range(self.n_pairs)]
+
     def _write_speed(self, speed: float) -> None:
-        """V [m/s] into the model's contact pairs (the native kernel) and the reference setup."""
+        """V [m/s] into the model's contact pairs (the native kernel) and the reference setup;
+        moved rails keep each wheel's distance continuous (``track.support.retime``)."""
+        if self.excitation is not None:
+            old = float(self.setup.contact[ContactParam.SPEED])
+            retime(self.model, float(self.data.time), old, speed)
         self.setup.contact[ContactParam.SPEED] = speed
         for contact in self._pair_contacts:
             contact[ContactParam.SPEED] = speed
@@ -909,13 +940,43 @@ def _check_profile_options(compiled: bool) -> None:
         )
 
 
+def _excitation(
+    params: Params, speed: float, track: TrackIrregularity | None, start: float
+) -> RailExcitation | None:
+    """The rails (or rollers) of ``track`` under the pairs, checked against the flange
+    clearance (lateral) and a roller's radius (vertical), or None without a track."""
+    if track is None:
+        return None
+    if not isinstance(track, TrackIrregularity):
+        raise ScenarioError(
+            "irregularity must be a wheelset_mj.track.TrackIrregularity, got "
+            f"{type(track).__name__}"
+        )
+    on_track = params.support.kind is SupportKind.TRACK
+    try:
+        track.require_within(params.flange.clearance, "the flange clearance", ("lateral",))
+        if not on_track:
+            radius = params.support.roller_radius
+            track.require_within(radius, "the roller radius", ("vertical",))
+    except ParameterError as exc:
+        raise ScenarioError(str(exc)) from None
+    b = params.wheelset.contact_half_distance
+    return RailExcitation(track, speed, b, float(start), gauge=on_track)
+
+
 def _build_with_pairs(
-    params: Params, dt: float, setup: ContactSetup, profile: np.ndarray | None = None
+    params: Params,
+    dt: float,
+    setup: ContactSetup,
+    profile: np.ndarray | None = None,
+    motion: PairMotion | None = None,
 ) -> BuiltModel:
     """The scene of ``params`` with the wheelset's two contact pairs declared in it
-    (``profile``: the packed profile table of profile pairs)."""
+    (``profile``: the packed profile table of profile pairs; ``motion``: their supports moved,
+    ``wheelset_mj.track.support``)."""
     spec = build_spec(params, dt)
-    model = declare_pairs(spec, wheelset_pairs(WHEELSET_BODY, setup, profile=profile))
+    pairs = moved_pairs(wheelset_pairs(WHEELSET_BODY, setup, profile=profile), motion)
+    model = declare_pairs(spec, pairs)
     body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, WHEELSET_BODY)
     roller_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, ROLLER_BODY)
     roller_mocap = int(model.body_mocapid[roller_id]) if roller_id >= 0 else -1

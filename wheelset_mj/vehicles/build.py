@@ -53,6 +53,7 @@ from wheelset_mj.models.rig import (
     rig_layout,
     roller_drives,
 )
+from wheelset_mj.track.support import PairMotion, moved_pairs
 from wheelset_mj.vehicles.data import (
     AXES,
     BODY_JOINTS,
@@ -303,8 +304,10 @@ def build_vehicle(
     setup_for: Callable[[Params], tuple[ContactSetup, np.ndarray | None]],
     speed: float,
     check_rollers: bool = True,
+    motion: PairMotion | None = None,
 ) -> BuiltVehicle:
-    """Compile ``vehicle`` on ``params.support`` with its contact pairs declared.
+    """Compile ``vehicle`` on ``params.support`` with its contact pairs declared (``motion``:
+    their rails or rollers moved, ``wheelset_mj.track.support``).
 
     ``setup_for(params)`` packs one wheelset's contact (the simulation's creep law, kinematics,
     flange and law data; ``forces.build_contact_setup``) and its packed profile table (None:
@@ -383,7 +386,7 @@ def build_vehicle(
             for j in sorted(coef):
                 name = mujoco.mj_id2name(probe, mujoco.mjtObj.mjOBJ_JOINT, j)
                 tendon.wrap_joint(name, coef[j])
-    model = declare_pairs(spec, pairs, drives)
+    model = declare_pairs(spec, moved_pairs(pairs, motion), drives)
     layout = None
     if driven and rollers:
         layout = rig_layout(

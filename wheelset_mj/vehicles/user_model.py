@@ -30,6 +30,7 @@ from contact_plugin import ContactSetup, SupportKind, declare_pairs, wheelset_pa
 from wheelset_mj.config.params import Params
 from wheelset_mj.dofs import Dof
 from wheelset_mj.errors import ParameterError
+from wheelset_mj.track.support import PairMotion, moved_pairs
 from wheelset_mj.vehicles.build import (
     ROLLER_MOCAP_PREFIX,
     BuiltVehicle,
@@ -119,9 +120,10 @@ def build_user_model(
     timestep: float,
     setup_for: Callable[[Params], tuple[ContactSetup, np.ndarray | None]],
     check_rollers: bool = True,
+    motion: PairMotion | None = None,
 ) -> BuiltVehicle:
-    """The ``BuiltVehicle`` of ``user`` (module docstring), with ``setup_for`` as in
-    ``wheelset_mj.vehicles.build.build_vehicle``."""
+    """The ``BuiltVehicle`` of ``user`` (module docstring), with ``setup_for`` and ``motion``
+    as in ``wheelset_mj.vehicles.build.build_vehicle``."""
     spec = user.spec.copy()
     spec.option.timestep = timestep
     probe = spec.compile()
@@ -144,7 +146,7 @@ def build_user_model(
             check_roller_pairs(vehicle, origins, params.support.roller_radius)
         for name in user.wheelsets:
             add_roller_mocap(spec, name, origins[name], params)
-    model = declare_pairs(spec, pairs)
+    model = declare_pairs(spec, moved_pairs(pairs, motion))
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
     built = []
