@@ -103,6 +103,13 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         metavar="NM",
         help="torque on the wheelset's axle about +y [N m] (> 0 traction, < 0 braking)",
     )
+    p.add_argument(
+        "--irregularity",
+        metavar="FILE|SPECTRUM:LEVEL",
+        help="irregular track: a measured CSV (distance and the four channels) or a spectrum "
+        "(german:low|high, fra:1..6) synthesised with --seed; on a rig the rollers play it back",
+    )
+    p.add_argument("--seed", type=int, help="the spectrum's random phases (default 0)")
     from wheelset_mj.commands.common import add_vehicle_arguments
 
     add_vehicle_arguments(p)
@@ -128,7 +135,19 @@ def resolve_scenario(args: argparse.Namespace) -> Scenario:
         dt=args.dt,
         flange=False if args.no_flange else None,
         outputs=outputs,
+        irregularity=args.irregularity,
+        seed=args.seed,
     )
+
+
+def _irregularity(scenario: Scenario) -> Any:
+    """The scenario's track irregularity (``wheelset_mj.track.source``), None without one."""
+    if scenario.irregularity is None:
+        return None
+    from wheelset_mj.track.source import irregularity_from_text
+
+    reach = scenario.irregularity_start + scenario.speed * scenario.duration
+    return irregularity_from_text(scenario.irregularity, scenario.seed, reach)
 
 
 def _speed_arg(text: str) -> float:
@@ -377,6 +396,8 @@ def _run(args: argparse.Namespace) -> int:
         vehicle_mass=args.vehicle_mass_per_axle,
         polach=POLACH_SETS[args.polach_set],
         vehicle=vehicle,
+        irregularity=_irregularity(scenario),
+        irregularity_start=scenario.irregularity_start,
     )
     if args.axle_torque is not None:
         _set_axle_torque(sim, args.axle_torque)

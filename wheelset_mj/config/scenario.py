@@ -17,6 +17,11 @@ A scenario holds what a run needs beyond the parameter set (all keys optional)::
     sample_rate = 1000.0                          # samples per second kept in the Result [Hz]
     flange = true                                 # flange contact on/off
     fastsim_grid = [20, 20]                       # FASTSIM elements (x, y)
+    irregularity = "german:low"                   # track irregularity: a spectrum KIND:LEVEL
+                                                  # (german:low|high, fra:1..6) or a measured
+                                                  # CSV (relative to the scenario file)
+    seed = 0                                      # the spectrum's random phases (>= 0)
+    irregularity_start = 0.0                      # track distance of x = 0 at t = 0 [m]
     [outputs]
     rrd = "run.rrd"                               # recording (relative to the working directory)
     csv = "run.csv"
@@ -73,6 +78,9 @@ class Scenario:
     flange: bool = True
     fastsim_grid: tuple[int, int] = (20, 20)
     outputs: dict[str, str] = field(default_factory=dict)
+    irregularity: str | None = None
+    seed: int = 0
+    irregularity_start: float = 0.0
 
     def run_config(self) -> RunConfig:
         """The run's settings as the shared record (``wheelset_mj.config.run``)."""
@@ -172,7 +180,22 @@ def validate_scenario(s: Scenario) -> Scenario:
         sample_rate=_number("sample_rate", s.sample_rate, positive=True, magnitude=MAX_SAMPLE_RATE),
         fastsim_grid=(int(grid[0]), int(grid[1])),
         outputs={k: str(v) for k, v in s.outputs.items()},
+        irregularity=None if s.irregularity is None else _text("irregularity", s.irregularity),
+        seed=_seed(s.seed),
+        irregularity_start=_number("irregularity_start", s.irregularity_start),
     )
+
+
+def _seed(value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ScenarioError(f"scenario key 'seed' must be a whole number >= 0, got {value!r}")
+    return int(value)
+
+
+def _text(name: str, value: Any) -> str:
+    if not isinstance(value, str) or not value:
+        raise ScenarioError(f"scenario key '{name}' must be a non-empty string, got {value!r}")
+    return value
 
 
 def scenario_from_dict(raw: dict[str, Any], base_dir: Path | None = None) -> Scenario:
@@ -201,6 +224,10 @@ def scenario_from_dict(raw: dict[str, Any], base_dir: Path | None = None) -> Sce
         path = Path(vehicle)
         if path.suffix == ".toml" and not path.is_absolute() and base_dir is not None:
             values["vehicle"] = str((base_dir / path).resolve())
+    irregularity = values.get("irregularity")
+    if isinstance(irregularity, str) and base_dir is not None and ":" not in irregularity:
+        path = Path(irregularity)  # a measured file (a spectrum is KIND:LEVEL)
+        values["irregularity"] = str(path if path.is_absolute() else (base_dir / path).resolve())
     if values.get("params") is not None and base_dir is not None:
         path = Path(str(values["params"]))
         values["params"] = str(path if path.is_absolute() else (base_dir / path).resolve())

@@ -135,15 +135,16 @@ class RailExcitation:
         return out
 
     def check_reach(self, pairs_x: Sequence[float], time: float) -> None:
-        """Raise ``ScenarioError`` if a wheel at ``pairs_x`` [m] would leave the track by
-        ``time`` [s] (the table holds its end value beyond: a run must stay on it)."""
+        """Raise ``ScenarioError`` if the leading wheel at ``max(pairs_x)`` [m] would leave
+        the track by ``time`` [s] (the table holds its end value beyond: a run must stay on
+        it). A wheel behind the track's start sees the rail of its first sample (faded in:
+        the nominal rail)."""
         end = self.start + self.speed * time + max(pairs_x)
-        first = self.start + min(pairs_x)
         lo, hi = float(self.track.distance[0]), float(self.track.distance[-1])
-        if first < lo or end > hi:
+        if end > hi:
             raise ScenarioError(
-                f"irregularity: the run reaches {first:g}..{end:g} m of track, the irregularity "
-                f"covers {lo:g}..{hi:g} m; give a longer track, a later start or a shorter run"
+                f"irregularity: the run reaches {end:g} m of track, the irregularity covers "
+                f"{lo:g}..{hi:g} m; give a longer track, an earlier start or a shorter run"
             )
 
 

@@ -1,0 +1,61 @@
+"""``simulate --irregularity FILE|SPECTRUM:LEVEL --seed N`` and the scenario keys.
+
+The same seed gives the same run (bit for bit), another seed another run; a measured file runs
+through the same path; bad input (an unknown spectrum, a missing file, a negative seed, a
+spectrum whose rails pass the flange clearance) is one line and exit code 2.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from wheelset_mj.cli import main
+from wheelset_mj.track import TrackIrregularity, write_irregularity_csv
+
+SHORT = ["--duration", "0.2", "--json"]
+
+
+def _payload(capsys, *argv: str) -> dict:
+    assert main(["simulate", *argv, *SHORT]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_the_seed_fixes_the_track(capsys):
+    a = _payload(capsys, "--irregularity", "german:low", "--seed", "3")
+    b = _payload(capsys, "--irregularity", "german:low", "--seed", "3")
+    c = _payload(capsys, "--irregularity", "german:low", "--seed", "4")
+    flat = _payload(capsys)
+    assert a["normal_force_mean"] == b["normal_force_mean"]
+    assert a["normal_force_mean"] != c["normal_force_mean"]
+    assert a["normal_force_mean"] != flat["normal_force_mean"]
+
+
+def test_a_measured_file_and_a_scenario_key(capsys, tmp_path, monkeypatch):
+    s = np.arange(0.0, 200.0, 0.5)
+    zero = np.zeros_like(s)
+    track = TrackIrregularity(s, 1e-3 * np.sin(2 * np.pi * s / 20.0), zero, zero, zero)
+    write_irregularity_csv(track, tmp_path / "track.csv")
+    by_flag = _payload(capsys, "--irregularity", str(tmp_path / "track.csv"))
+    (tmp_path / "run.toml").write_text('irregularity = "track.csv"\n')
+    monkeypatch.chdir(tmp_path)
+    by_key = _payload(capsys, str(tmp_path / "run.toml"))
+    assert by_flag["normal_force_mean"] == by_key["normal_force_mean"]
+    assert by_flag["lateral_amplitude"] > 1e-4
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--irregularity", "german:medium"], "is not one of german:low"),
+        (["--irregularity", "missing.csv"], "not found"),
+        (["--irregularity", "german:low", "--seed", "-1"], "whole number >= 0"),
+        (["--irregularity", "german:high", "--seed", "4"], "exceeds the flange clearance"),
+    ],
+)
+def test_bad_irregularities_are_one_line_errors(capsys, argv, message):
+    assert main(["simulate", *argv, *SHORT]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err
