@@ -100,6 +100,7 @@ def _motion_fits(block, start, size, low, high):
         and math.isfinite(du)
         and du > 0.0
         and math.isfinite(block[s + MotionHeader.PIVOT_X])
+        and (block[s + MotionHeader.PERIODIC] == 0.0 or block[s + MotionHeader.PERIODIC] == 1.0)
     )
 
 

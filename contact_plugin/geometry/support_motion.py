@@ -34,7 +34,9 @@ with ``rate = V`` [m/s] and ``phase`` the wheelset's distance at t = 0, or a tab
 ``rate = 1``. Between samples each channel is the cubic Hermite interpolant of its values and
 derivatives (continuous with a continuous first derivative, exact for cubics), its time
 derivative ``rate dq/du``; outside the table each channel keeps its end value, with zero
-derivative. ``Omega = rate * FRAME_YAW(u)`` (the frame yaw channel linear between samples): for
+derivative, or, for a periodic table (``MotionHeader.PERIODIC``: a radius harmonic of a
+roller or a wheel around its circumference, u the distance rolled), u wraps modulo the
+table's span ``(n - 1) du`` (its first and last rows equal). ``Omega = rate * FRAME_YAW(u)`` (the frame yaw channel linear between samples): for
 a table in distance it is the track curvature [1/m].
 
 Evaluated inside the kernel at ``mjData.time``, so every stage of an RK4 step and every
@@ -59,6 +61,7 @@ class MotionHeader(IntEnum):
     U0 = 1  # abscissa of the first row (distance [m] or time [s])
     DU = 2  # step of the abscissa, > 0
     PIVOT_X = 3  # x of the frame-yaw axis in the pair's track frame [m]
+    PERIODIC = 4  # 1: u wraps modulo (n - 1) du (first and last rows equal), 0: ends held
 
 
 MOTION_HEADER = len(MotionHeader)
@@ -114,11 +117,13 @@ def pack_motion(
     derivatives: dict[str, np.ndarray] | None = None,
     frame_yaw: np.ndarray | None = None,
     pivot_x: float = 0.0,
+    periodic: bool = False,
 ) -> np.ndarray:
     """The packed table of channels sampled at ``u0 + k du`` (module docstring; a channel left
     None is zero). ``derivatives`` maps a channel's name (``lateral``, ``vertical``, ``roll``,
     ``yaw``) to its dq/du at the samples; a channel without one gets the derivative of its
-    not-a-knot cubic spline (scipy's ``CubicSpline``), so the interpolant is that spline's."""
+    not-a-knot cubic spline (scipy's ``CubicSpline``; periodic for ``periodic``, whose first
+    and last samples must be equal), so the interpolant is that spline's."""
     from scipy.interpolate import CubicSpline
 
     given = {"lateral": lateral, "vertical": vertical, "roll": roll, "yaw": yaw}
@@ -156,6 +161,12 @@ def pack_motion(
     table[MotionHeader.U0] = u0
     table[MotionHeader.DU] = du
     table[MotionHeader.PIVOT_X] = pivot_x
+    table[MotionHeader.PERIODIC] = 1.0 if periodic else 0.0
+    if periodic and not all(a[0] == a[-1] for a in arrays):
+        raise ContactInputError(
+            "support motion: a periodic table's first and last samples must be equal (sample "
+            "one whole period, both ends included)"
+        )
     rows = table[MOTION_HEADER:].reshape(n, N_MOTION_COLUMNS)
     u = u0 + du * np.arange(n)
     for (name, values), (col, dcol) in zip(given.items(), _CHANNELS, strict=True):
@@ -174,7 +185,8 @@ def pack_motion(
                     f"shape {dq.shape}"
                 )
         else:
-            dq = CubicSpline(u, q, bc_type="not-a-knot" if n > 3 else "natural")(u, 1)
+            kind = "periodic" if periodic else "not-a-knot" if n > 3 else "natural"
+            dq = CubicSpline(u, q, bc_type=kind)(u, 1)
         rows[:, col] = q
         rows[:, dcol] = dq
     if frame_yaw is not None:
@@ -219,6 +231,8 @@ def support_frame_nb(table, u, rate, frame):
     n = int(table[MotionHeader.N_SAMPLES])
     du = table[MotionHeader.DU]
     x = (u - table[MotionHeader.U0]) / du
+    if table[MotionHeader.PERIODIC] != 0.0:
+        x = x % (n - 1)
     inside = 1.0
     if x <= 0.0:
         k, t, inside = 0, 0.0, 0.0
@@ -337,6 +351,8 @@ def support_frame_ref(table: np.ndarray, u: float, rate: float) -> np.ndarray:
     u0, du = float(table[MotionHeader.U0]), float(table[MotionHeader.DU])
     rows = np.asarray(table[MOTION_HEADER:]).reshape(n, N_MOTION_COLUMNS)
     knots = u0 + du * np.arange(n)
+    if table[MotionHeader.PERIODIC] != 0.0:
+        u = u0 + float(np.mod(u - u0, knots[-1] - u0))
     uc = float(np.clip(u, knots[0], knots[-1]))
     moving = bool(knots[0] < u < knots[-1])
     values, rates = [], []

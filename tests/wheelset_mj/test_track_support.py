@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 import contact_plugin as cp
+from contact_plugin.geometry.support_motion import MOTION_HEADER
 from wheelset_mj.analysis.stability.any_model import continuous_jacobian, settle
 from wheelset_mj.config.params import load_params, reference_params
 from wheelset_mj.dofs import Dof
@@ -64,7 +65,7 @@ def _frequency_response(params, omega: float, channel: str = "alignment") -> com
     for k in range(2):
         start = int(block[len(cp.BlockHeader) + k * stride + cp.PairSlot.MOTION])
         n = int(block[start])
-        rows.append(block[start + 4 : start + 4 + 9 * n].reshape(n, 9))
+        rows.append(block[start + MOTION_HEADER : start + MOTION_HEADER + 9 * n].reshape(n, 9))
     saved = [np.array(r) for r in rows]
     sim.data.time = 1.0  # inside the table (at its ends the rail's velocity is zero)
 
@@ -145,7 +146,7 @@ def test_the_rail_frame_puts_the_contact_point_on_the_rail(side):
     b, r0 = 0.75, 0.45
     ex = RailExcitation(track, V, b, fade_in=0.0)
     table = ex.table(side, r0)
-    rows = table[4:].reshape(-1, 9)
+    rows = table[MOTION_HEADER:].reshape(-1, 9)
     rails = track.rails()
     y = rails.y_left if side else rails.y_right
     z = rails.z_left if side else rails.z_right

@@ -113,6 +113,7 @@ from wheelset_mj.sim.timestep import (
 from wheelset_mj.sim.vehicle_run import VehicleRun, leading_pose_series
 from wheelset_mj.sim.vehicle_series import VehicleLayout, VehicleSamples, bytes_per_sample
 from wheelset_mj.track.irregularity import TrackIrregularity
+from wheelset_mj.track.roundness import OutOfRoundness, RoundnessExcitation
 from wheelset_mj.track.support import PairMotion, RailExcitation, moved_pairs, retime
 from wheelset_mj.vehicles.build import build_vehicle
 from wheelset_mj.vehicles.data import VehicleData, load_vehicle
@@ -202,7 +203,9 @@ class Simulation:
     rail (on track) or roller pair (on a rig, which plays it back: alignment, level and cross
     level, no gauge) under it, at its distance ``irregularity_start + V t + x`` [m]
     (``wheelset_mj.track.support``); it must cover the run, and no rail may move more than the
-    flange clearance laterally (nor a roller more than its radius).
+    flange clearance laterally (nor a roller more than its radius). ``roundness``: out-of-round
+    rollers or wheels (``wheelset_mj.track.roundness``: radius harmonics, a wheel flat), not
+    together with ``irregularity``.
     """
 
     def __init__(
@@ -226,6 +229,7 @@ class Simulation:
         integrator: Integrator | str = Integrator.IMPLICITFAST,
         irregularity: TrackIrregularity | None = None,
         irregularity_start: float = 0.0,
+        roundness: OutOfRoundness | None = None,
     ) -> None:
         if not (isinstance(speed, int | float) and math.isfinite(speed) and speed > 0.0):
             raise ScenarioError(f"speed must be a finite number > 0 [m/s], got {speed!r}")
@@ -253,7 +257,12 @@ class Simulation:
             flange = False
         self.integrator = parse_choice(Integrator, integrator, "integrator", ScenarioError)
         self.excitation = _excitation(params, self.speed, irregularity, irregularity_start)
-        motion = None if self.excitation is None else self.excitation.moved
+        self.roundness = _roundness(params, self.speed, roundness, self.excitation is not None)
+        motion: PairMotion | None = None
+        if self.excitation is not None:
+            motion = self.excitation.moved
+        elif self.roundness is not None:
+            motion = self.roundness.moved
         self.step_limit = stable_time_step(params, self.speed, flange, self.integrator)
         if dt is None:
             self.dt = self.step_limit.default
@@ -706,7 +715,7 @@ class Simulation:
     def _write_speed(self, speed: float) -> None:
         """V [m/s] into the model's contact pairs (the native kernel) and the reference setup;
         moved rails keep each wheel's distance continuous (``track.support.retime``)."""
-        if self.excitation is not None:
+        if self.excitation is not None or self.roundness is not None:
             old = float(self.setup.contact[ContactParam.SPEED])
             retime(self.model, float(self.data.time), old, speed)
         self.setup.contact[ContactParam.SPEED] = speed
@@ -938,6 +947,21 @@ def _check_profile_options(compiled: bool) -> None:
             "compiled=False (the dicone's Python reference callback) has no profile contact; "
             "run a [profiles] parameter set with compiled=True"
         )
+
+
+def _roundness(
+    params: Params, speed: float, roundness: OutOfRoundness | None, with_track: bool
+) -> RoundnessExcitation | None:
+    """The out-of-roundness excitation of ``roundness``, or None."""
+    if roundness is None:
+        return None
+    if with_track:
+        raise ScenarioError(
+            "out-of-roundness and a track irregularity in one run are not supported (one "
+            "support table per wheel); run them one at a time"
+        )
+    on_rollers = params.support.kind is not SupportKind.TRACK
+    return RoundnessExcitation(roundness, speed, on_rollers)
 
 
 def _excitation(

@@ -53,6 +53,28 @@ def test_support_frame_kernel_equals_its_twin():
         np.testing.assert_allclose(frame, ref, rtol=0.0, atol=1e-13 * (1.0 + abs(rate)))
 
 
+def test_a_periodic_table_wraps_and_equals_its_twin():
+    """A radius harmonic around a circumference of 2 m: the same frame one period on, or
+    back, and the kernel equal to its twin there."""
+    u = np.linspace(0.0, 2.0, 41)
+    q = 1e-4 * np.cos(2 * np.pi * 3 * u / 2.0)
+    q[-1] = q[0]
+    table = pack_motion(0.0, 0.05, vertical=q, periodic=True)
+    a, b = np.zeros(N_MOTION_FRAME), np.zeros(N_MOTION_FRAME)
+    for x in RNG.uniform(0.0, 2.0, 20):
+        support_frame_nb(table, x, 7.0, a)
+        for shift in (-4.0, 2.0, 6.0):
+            support_frame_nb(table, x + shift, 7.0, b)
+            np.testing.assert_allclose(b, a, rtol=0.0, atol=1e-15)
+        np.testing.assert_allclose(a, support_frame_ref(table, x + 6.0, 7.0), atol=1e-13)
+    # the spline is periodic: the rate is continuous across the seam
+    support_frame_nb(table, 2.0 - 1e-9, 7.0, a)
+    support_frame_nb(table, 1e-9, 7.0, b)
+    assert a[MotionFrame.V + 2] == pytest.approx(b[MotionFrame.V + 2], abs=1e-9)
+    with pytest.raises(cp.ContactInputError, match="first and last samples"):
+        pack_motion(0.0, 0.05, vertical=q + np.linspace(0, 1e-5, q.size), periodic=True)
+
+
 def test_the_interpolant_is_exact_for_a_cubic():
     def q(u):
         return 1e-3 * (0.3 - 0.5 * u + 0.2 * u**2 - 0.07 * u**3)
