@@ -26,8 +26,9 @@ contact's point, force, moment and normal go back with ``p_T = d + R_s p_S`` and
 ``F_T = R_s F_S`` (``record_to_track_nb``).
 
 Table (float64, ``pack_motion``): a header (``MotionHeader``: the number of samples n >= 2,
-the first abscissa u0, the step du > 0, x_pivot) and n rows of ``MotionColumn`` (each offset
-and angle with its derivative with respect to the abscissa u, and the frame yaw per unit u).
+the first abscissa u0, the step du > 0, x_pivot, the periodic flag) and n rows of
+``MotionColumn`` (each offset and angle with its derivative with respect to the abscissa u,
+and the frame yaw per unit u).
 The abscissa is ``u = phase + rate t`` with the pair's ``rate`` and ``phase``
 (``pairs.PairSlot.MOTION_RATE``, ``MOTION_PHASE``): a table in distance along the track [m]
 with ``rate = V`` [m/s] and ``phase`` the wheelset's distance at t = 0, or a table in time with
@@ -36,8 +37,9 @@ derivatives (continuous with a continuous first derivative, exact for cubics), i
 derivative ``rate dq/du``; outside the table each channel keeps its end value, with zero
 derivative, or, for a periodic table (``MotionHeader.PERIODIC``: a radius harmonic of a
 roller or a wheel around its circumference, u the distance rolled), u wraps modulo the
-table's span ``(n - 1) du`` (its first and last rows equal). ``Omega = rate * FRAME_YAW(u)`` (the frame yaw channel linear between samples): for
-a table in distance it is the track curvature [1/m].
+table's span ``(n - 1) du`` (its first and last rows equal). ``Omega = rate * FRAME_YAW(u)``
+(the frame yaw channel linear between samples): for a table in distance it is the track
+curvature [1/m].
 
 Evaluated inside the kernel at ``mjData.time``, so every stage of an RK4 step and every
 perturbed state of a linearisation sees the support at the same instant as MuJoCo's state.
