@@ -110,6 +110,26 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         "(german:low|high, fra:1..6) synthesised with --seed; on a rig the rollers play it back",
     )
     p.add_argument("--seed", type=int, help="the spectrum's random phases (default 0)")
+    p.add_argument(
+        "--roller-harmonic",
+        action="append",
+        type=_harmonic_arg,
+        metavar="ORDER:AMPLITUDE[:PHASE]",
+        help="an out-of-round roller: radius harmonic (amplitude [m], phase [rad]); repeatable",
+    )
+    p.add_argument(
+        "--wheel-harmonic",
+        action="append",
+        type=_harmonic_arg,
+        metavar="ORDER:AMPLITUDE[:PHASE]",
+        help="an out-of-round (polygonal) wheel: radius harmonic; repeatable",
+    )
+    p.add_argument(
+        "--wheel-flat",
+        type=_flat_arg,
+        metavar="LENGTH:DEPTH",
+        help="a flat on every wheel [m]",
+    )
     from wheelset_mj.commands.common import add_vehicle_arguments
 
     add_vehicle_arguments(p)
@@ -137,6 +157,9 @@ def resolve_scenario(args: argparse.Namespace) -> Scenario:
         outputs=outputs,
         irregularity=args.irregularity,
         seed=args.seed,
+        roller_harmonics=None if not args.roller_harmonic else tuple(args.roller_harmonic),
+        wheel_harmonics=None if not args.wheel_harmonic else tuple(args.wheel_harmonic),
+        wheel_flat=args.wheel_flat,
     )
 
 
@@ -148,6 +171,44 @@ def _irregularity(scenario: Scenario) -> Any:
 
     reach = scenario.irregularity_start + scenario.speed * scenario.duration
     return irregularity_from_text(scenario.irregularity, scenario.seed, reach)
+
+
+def _roundness(scenario: Scenario) -> Any:
+    """The scenario's out-of-roundness (``wheelset_mj.track.roundness``), None without one."""
+    if not (scenario.roller_harmonics or scenario.wheel_harmonics or scenario.wheel_flat):
+        return None
+    from wheelset_mj.track.roundness import OutOfRoundness, RadiusHarmonic
+
+    return OutOfRoundness(
+        roller=tuple(RadiusHarmonic(*h) for h in scenario.roller_harmonics),
+        wheel=tuple(RadiusHarmonic(*h) for h in scenario.wheel_harmonics),
+        flat=scenario.wheel_flat,
+    )
+
+
+def _numbers(text: str, option: str, counts: tuple[int, ...]) -> list[float]:
+    parts = text.split(":")
+    try:
+        values = [float(x) for x in parts]
+    except ValueError:
+        values = []
+    if len(values) not in counts:
+        raise argparse.ArgumentTypeError(f"{option} takes {text!r}: give numbers as in --help")
+    return values
+
+
+def _harmonic_arg(text: str) -> tuple[int, float, float]:
+    """ORDER:AMPLITUDE[:PHASE] of ``--roller-harmonic`` / ``--wheel-harmonic``."""
+    values = _numbers(text, "a radius harmonic", (2, 3))
+    if not values[0].is_integer() or values[0] < 1:
+        raise argparse.ArgumentTypeError(f"a radius harmonic's order must be >= 1, got {text!r}")
+    return (int(values[0]), values[1], values[2] if len(values) == 3 else 0.0)
+
+
+def _flat_arg(text: str) -> tuple[float, float]:
+    """LENGTH:DEPTH of ``--wheel-flat``."""
+    values = _numbers(text, "--wheel-flat", (2,))
+    return (values[0], values[1])
 
 
 def _speed_arg(text: str) -> float:
@@ -398,6 +459,7 @@ def _run(args: argparse.Namespace) -> int:
         vehicle=vehicle,
         irregularity=_irregularity(scenario),
         irregularity_start=scenario.irregularity_start,
+        roundness=_roundness(scenario),
     )
     if args.axle_torque is not None:
         _set_axle_torque(sim, args.axle_torque)

@@ -22,6 +22,10 @@ A scenario holds what a run needs beyond the parameter set (all keys optional)::
                                                   # CSV (relative to the scenario file)
     seed = 0                                      # the spectrum's random phases (>= 0)
     irregularity_start = 0.0                      # track distance of x = 0 at t = 0 [m]
+    roller_harmonics = [[6, 2e-6, 0.0]]           # rollers' radius harmonics: order,
+                                                  # amplitude [m], phase [rad] (a rig)
+    wheel_harmonics = [[3, 1e-5, 0.0]]            # wheels' radius harmonics (polygons)
+    wheel_flat = [0.04, 2e-4]                     # a wheel flat: length, depth [m]
     [outputs]
     rrd = "run.rrd"                               # recording (relative to the working directory)
     csv = "run.csv"
@@ -81,6 +85,9 @@ class Scenario:
     irregularity: str | None = None
     seed: int = 0
     irregularity_start: float = 0.0
+    roller_harmonics: tuple[tuple[int, float, float], ...] = ()
+    wheel_harmonics: tuple[tuple[int, float, float], ...] = ()
+    wheel_flat: tuple[float, float] | None = None
 
     def run_config(self) -> RunConfig:
         """The run's settings as the shared record (``wheelset_mj.config.run``)."""
@@ -183,6 +190,35 @@ def validate_scenario(s: Scenario) -> Scenario:
         irregularity=None if s.irregularity is None else _text("irregularity", s.irregularity),
         seed=_seed(s.seed),
         irregularity_start=_number("irregularity_start", s.irregularity_start),
+        roller_harmonics=_harmonics("roller_harmonics", s.roller_harmonics),
+        wheel_harmonics=_harmonics("wheel_harmonics", s.wheel_harmonics),
+        wheel_flat=None if s.wheel_flat is None else _flat(s.wheel_flat),
+    )
+
+
+def _harmonics(name: str, value: Any) -> tuple[tuple[int, float, float], ...]:
+    """[[order, amplitude [m], phase [rad]], ...] (the phase may be left out)."""
+    out = []
+    for item in value:
+        if not isinstance(item, list | tuple) or len(item) not in (2, 3):
+            raise ScenarioError(
+                f"scenario key '{name}' must be a list of [order, amplitude, phase], got {item!r}"
+            )
+        order = item[0]
+        if isinstance(order, bool) or not isinstance(order, int) or order < 1:
+            raise ScenarioError(f"scenario key '{name}': order must be a whole number >= 1")
+        amplitude = _number(f"{name} amplitude", item[1])
+        phase = _number(f"{name} phase", item[2]) if len(item) == 3 else 0.0
+        out.append((int(order), amplitude, phase))
+    return tuple(out)
+
+
+def _flat(value: Any) -> tuple[float, float]:
+    if not isinstance(value, list | tuple) or len(value) != 2:
+        raise ScenarioError(f"scenario key 'wheel_flat' must be [length, depth] [m], got {value!r}")
+    return (
+        _number("wheel_flat length", value[0], positive=True),
+        _number("wheel_flat depth", value[1], positive=True),
     )
 
 
@@ -210,6 +246,9 @@ def scenario_from_dict(raw: dict[str, Any], base_dir: Path | None = None) -> Sce
         values["set"] = tuple(values["set"])
     if "fastsim_grid" in values:
         values["fastsim_grid"] = tuple(values["fastsim_grid"])
+    for key in ("roller_harmonics", "wheel_harmonics"):
+        if key in values and not isinstance(values[key], list):
+            raise ScenarioError(f"scenario key '{key}' must be a list of [order, amplitude, phase]")
     if "outputs" in values:
         if not isinstance(values["outputs"], dict):
             raise ScenarioError("scenario key 'outputs' must be a table with keys rrd, csv")

@@ -59,3 +59,31 @@ def test_bad_irregularities_are_one_line_errors(capsys, argv, message):
     assert main(["simulate", *argv, *SHORT]) == 2
     err = capsys.readouterr().err.strip()
     assert message in err and "\n" not in err
+
+
+def test_out_of_roundness_flags_and_scenario_keys(capsys, tmp_path, monkeypatch):
+    rig = ["--support", "rollers"]
+    by_flag = _payload(capsys, *rig, "--roller-harmonic", "8:2e-6:0.5")
+    flat = _payload(capsys, *rig)
+    assert by_flag["normal_force_mean"] != flat["normal_force_mean"]
+    (tmp_path / "rig.toml").write_text('support = "rollers"\nroller_harmonics = [[8, 2e-6, 0.5]]\n')
+    monkeypatch.chdir(tmp_path)
+    by_key = _payload(capsys, str(tmp_path / "rig.toml"))
+    assert by_key["normal_force_mean"] == by_flag["normal_force_mean"]
+    wheel = _payload(capsys, "--wheel-flat", "0.03:1e-5", "--wheel-harmonic", "3:1e-6")
+    assert wheel["status"] == "completed"
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--roller-harmonic", "6:1e-6"], "need a roller rig"),
+        (["--support", "rollers", "--roller-harmonic", "6:0.9"], "not below the radius"),
+        (["--roller-harmonic", "6:1e-6", "--wheel-flat", "0.03:1e-5"], "not both"),
+        (["--irregularity", "german:low", "--wheel-flat", "0.03:1e-5"], "one at a time"),
+    ],
+)
+def test_bad_out_of_roundness_is_one_line(capsys, argv, message):
+    assert main(["simulate", *argv, *SHORT]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and "\n" not in err
