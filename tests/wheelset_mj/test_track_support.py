@@ -173,3 +173,5 @@ def test_bad_irregularities_are_one_line_errors():
     uneven = TrackIrregularity(s, *(np.zeros(5) for _ in range(4)))
     with pytest.raises(ScenarioError, match="evenly spaced"):
         Simulation(params, speed=V, irregularity=uneven)
+    with pytest.raises(ScenarioError, match="compiled=True"):
+        Simulation(params, speed=V, irregularity=short, compiled=False)

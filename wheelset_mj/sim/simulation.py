@@ -258,6 +258,11 @@ class Simulation:
         self.integrator = parse_choice(Integrator, integrator, "integrator", ScenarioError)
         self.excitation = _excitation(params, self.speed, irregularity, irregularity_start)
         self.roundness = _roundness(params, self.speed, roundness, self.excitation is not None)
+        if not compiled and (irregularity is not None or roundness is not None):
+            raise ScenarioError(
+                "irregularity and roundness move the supports in the native component; run "
+                "them with compiled=True (the Python reference callback keeps them still)"
+            )
         motion: PairMotion | None = None
         if self.excitation is not None:
             motion = self.excitation.moved
