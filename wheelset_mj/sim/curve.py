@@ -30,6 +30,8 @@ Nothing is written without a curve, so a straight run is the model as built.
 
 from __future__ import annotations
 
+import dataclasses
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from enum import Enum
 from typing import TYPE_CHECKING
@@ -40,6 +42,7 @@ from contact_plugin import (
     ContactParam,
     DriveSlot,
     SupportMotion,
+    WheelPair,
     drive_slots,
     pack_motion,
     pair_contact,
@@ -49,10 +52,10 @@ from wheelset_mj.errors import ScenarioError
 from wheelset_mj.models.rig import roller_speed_ref
 from wheelset_mj.track.alignment import Alignment, Hand, check_radius, minimum_radius
 from wheelset_mj.track.steady_curve import SteadyCurve
+from wheelset_mj.track.support import PairMotion
 
 if TYPE_CHECKING:
     from wheelset_mj.sim.simulation import Simulation
-    from wheelset_mj.vehicles.build import MotionFor
 
 __all__ = [
     "AlignmentObserver",
@@ -277,12 +280,25 @@ class AlignmentObserver:
         return None
 
 
+MotionFor = Callable[[int, tuple[float, float, float]], SupportMotion | None]
+
+
+def as_pair_motion(motion_for: MotionFor) -> PairMotion:
+    """A ``wheelset_mj.track.support.PairMotion`` (the builders' hook before
+    ``declare_pairs``) that gives pair k the table ``motion_for(k, origin)``."""
+
+    def moved(pairs: Sequence[WheelPair]) -> list[WheelPair]:
+        return [dataclasses.replace(p, motion=motion_for(k, p.origin)) for k, p in enumerate(pairs)]
+
+    return moved
+
+
 # Sign of the channel's frame yaw: the rails turn at -Omega relative to the turning frame
 # (a left-hand curve, Omega > 0, turns the frame to the left over rails at rest).
 FRAME_YAW_SIGN = -1.0
 
 
-def curve_motion(curve: SteadyCurve) -> MotionFor:
+def curve_motion(curve: SteadyCurve) -> PairMotion:
     """Per-pair support motion of a constant ``curve`` (a table in time, constant): the local
     track under a wheelset at x_i yawed by ``x_i k`` and shifted by ``x_i^2 k / 2``, the rails
     turning at ``-Omega`` about the pair's own origin (docs/CURVES.md)."""
@@ -300,12 +316,12 @@ def curve_motion(curve: SteadyCurve) -> MotionFor:
         )  # fmt: skip
         return SupportMotion(table, rate=1.0, phase=0.0)
 
-    return motion_for
+    return as_pair_motion(motion_for)
 
 
 def alignment_motion(
     alignment: Alignment, speed: float, start_distance: float = 0.0, step: float = 0.5
-) -> MotionFor:
+) -> PairMotion:
     """Per-pair support motion along ``alignment`` run at ``speed`` V [m/s] from
     ``start_distance`` [m] (tables in distance, abscissa rate V: a speed that changes during
     the run is not followed): for the wheelset at
@@ -330,10 +346,10 @@ def alignment_motion(
         )
         return SupportMotion(table, rate=float(speed), phase=start_distance + x)
 
-    return motion_for
+    return as_pair_motion(motion_for)
 
 
-def rig_pair_yaw_motion(curve: SteadyCurve) -> MotionFor:
+def rig_pair_yaw_motion(curve: SteadyCurve) -> PairMotion:
     """A rig's roller pairs yawed as the track under each wheelset, ``x_i k`` (b/R for a
     two-axle bogie), with no frame rotation and no offset: the pair-yaw part of a curve's
     emulation."""
@@ -344,7 +360,7 @@ def rig_pair_yaw_motion(curve: SteadyCurve) -> MotionFor:
         table = pack_motion(0.0, 1.0, yaw=x * k * np.ones(2), derivatives={"yaw": np.zeros(2)})
         return SupportMotion(table, rate=1.0, phase=0.0)
 
-    return motion_for
+    return as_pair_motion(motion_for)
 
 
 def align_to_curve(sim: Simulation, curve: SteadyCurve) -> None:

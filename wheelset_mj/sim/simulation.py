@@ -55,18 +55,22 @@ import numpy as np
 
 from contact_plugin import (
     POLACH_DRY,
+    BlockHeader,
     ContactInputError,
     ContactParam,
     ContactSetup,
     CreepModel,
     GeometryModel,
+    PairSlot,
     PolachParameters,
     ProfileContactSetup,
+    SupportKind,
     UserLaw,
     build_contact_setup,
     constrained_pose,
     declare_pairs,
     install_native,
+    pair_block,
     pair_contact,
     pair_records,
     user_law,
@@ -76,7 +80,7 @@ from contact_plugin import (
 from wheelset_mj.config.params import Params
 from wheelset_mj.config.run import RunConfig
 from wheelset_mj.dofs import Dof
-from wheelset_mj.errors import NumericalError, ScenarioError, parse_choice
+from wheelset_mj.errors import NumericalError, ParameterError, ScenarioError, parse_choice
 from wheelset_mj.models.builder import (
     ROLLER_BODY,
     WHEELSET_BODY,
@@ -108,7 +112,10 @@ from wheelset_mj.sim.timestep import (
 )
 from wheelset_mj.sim.vehicle_run import VehicleRun, leading_pose_series
 from wheelset_mj.sim.vehicle_series import VehicleLayout, VehicleSamples, bytes_per_sample
-from wheelset_mj.vehicles.build import MotionFor, build_vehicle, with_support_motion
+from wheelset_mj.track.irregularity import TrackIrregularity
+from wheelset_mj.track.roundness import OutOfRoundness, RoundnessExcitation
+from wheelset_mj.track.support import PairMotion, RailExcitation, moved_pairs, retime
+from wheelset_mj.vehicles.build import build_vehicle
 from wheelset_mj.vehicles.data import VehicleData, load_vehicle
 from wheelset_mj.vehicles.user_model import UserModel, build_user_model
 
@@ -192,10 +199,16 @@ class Simulation:
     or "euler" are first order in dt for the contact forces, which they treat explicitly (a
     growth rate near the critical speed is biased by O(dt)); "rk4" is fourth order at four
     contact evaluations per step; the time-step guard scales with each one's stability region.
-    ``support_motion(k, origin)``: contact pair k's support-motion table from its index and
-    track-frame origin [m] (a curve's track under each wheelset: ``wheelset_mj.sim.curve``),
-    on the single wheelset's rails or ideal rollers and on vehicle files; None: supports in
-    place (the model as before).
+    ``irregularity``: a track irregularity (``wheelset_mj.track``) that moves every wheel's
+    rail (on track) or roller pair (on a rig, which plays it back: alignment, level and cross
+    level, no gauge) under it, at its distance ``irregularity_start + V t + x`` [m]
+    (``wheelset_mj.track.support``); it must cover the run, and no rail may move more than the
+    flange clearance laterally (nor a roller more than its radius). ``roundness``: out-of-round
+    rollers or wheels (``wheelset_mj.track.roundness``: radius harmonics, a wheel flat), not
+    together with ``irregularity``.
+    ``support_motion``: a ``wheelset_mj.track.support.PairMotion`` of the caller's (a curve's
+    track under each wheelset, ``wheelset_mj.sim.curve.curve_motion``); not together with
+    ``irregularity`` or ``roundness``.
     """
 
     def __init__(
@@ -217,7 +230,10 @@ class Simulation:
         vehicle: VehicleData | UserModel | str | None = None,
         check_rollers: bool = True,
         integrator: Integrator | str = Integrator.IMPLICITFAST,
-        support_motion: MotionFor | None = None,
+        irregularity: TrackIrregularity | None = None,
+        irregularity_start: float = 0.0,
+        roundness: OutOfRoundness | None = None,
+        support_motion: PairMotion | None = None,
     ) -> None:
         if not (isinstance(speed, int | float) and math.isfinite(speed) and speed > 0.0):
             raise ScenarioError(f"speed must be a finite number > 0 [m/s], got {speed!r}")
@@ -244,6 +260,26 @@ class Simulation:
             _check_profile_options(compiled)
             flange = False
         self.integrator = parse_choice(Integrator, integrator, "integrator", ScenarioError)
+        self.excitation = _excitation(params, self.speed, irregularity, irregularity_start)
+        self.roundness = _roundness(params, self.speed, roundness, self.excitation is not None)
+        if not compiled and (irregularity is not None or roundness is not None):
+            raise ScenarioError(
+                "irregularity and roundness move the supports in the native component; run "
+                "them with compiled=True (the Python reference callback keeps them still)"
+            )
+        motion: PairMotion | None = None
+        if self.excitation is not None:
+            motion = self.excitation.moved
+        elif self.roundness is not None:
+            motion = self.roundness.moved
+        self.support_motion = support_motion  # a curve's (wheelset_mj.sim.curve), or None
+        if support_motion is not None:
+            if motion is not None:
+                raise ScenarioError(
+                    "support_motion with irregularity or roundness: one support table per "
+                    "wheel; run them one at a time"
+                )
+            motion = support_motion
         self.step_limit = stable_time_step(params, self.speed, flange, self.integrator)
         if dt is None:
             self.dt = self.step_limit.default
@@ -281,17 +317,8 @@ class Simulation:
         self.rig: DrivenRig | None = None
         self._check_sliding = axle_motor or is_driven(params)  # sim.sliding: status "sliding"
         self.fleet: VehicleRun | None = None  # a vehicle of several bodies
-        self.support_motion = support_motion
-        if support_motion is not None and (
-            isinstance(self.vehicle_data, UserModel)
-            or (self.vehicle_data is None and (axle_motor or is_driven(params)))
-        ):
-            raise ScenarioError(
-                "support_motion: not for a user's own model, a driven single-wheelset rig or an "
-                "axle motor; give a vehicle file or the plain scene"
-            )
         if self.vehicle_data is not None:
-            self.fleet = self._build_vehicle(self.vehicle_data, check_rollers, profiles)
+            self.fleet = self._build_vehicle(self.vehicle_data, check_rollers, profiles, motion)
             self.step_limit = self._step_limit_at(self.speed)  # the whole model's
             self.dt = self.step_limit.default if dt is None else self.step_limit.check(float(dt))
             self.fleet.built.model.opt.timestep = self.dt
@@ -305,12 +332,12 @@ class Simulation:
         elif axle_motor or is_driven(params):
             table = None if self.profile is None else self.profile.table
             self.built, layout = build_scene(
-                params, self.dt, self.setup, self.speed, axle_motor, profile=table
+                params, self.dt, self.setup, self.speed, axle_motor, profile=table, motion=motion
             )
             self.rig = None if layout is None else DrivenRig(self.built.model, layout)
         else:
             profile = None if self.profile is None else self.profile.table
-            self.built = _build_with_pairs(params, self.dt, self.setup, profile, support_motion)
+            self.built = _build_with_pairs(params, self.dt, self.setup, profile, motion)
         self.model = self.built.model
         self.model.opt.integrator = self.integrator.mujoco
         self.data = mujoco.MjData(self.model)
@@ -334,6 +361,7 @@ class Simulation:
         vehicle: VehicleData | UserModel,
         check_rollers: bool,
         profiles: ProfileContactSetup | None,
+        motion: PairMotion | None = None,
     ) -> VehicleRun:
         """Compile ``vehicle`` with this simulation's contact settings on every wheelset (its
         dicone pairs, or its profile pairs with its own static sink)."""
@@ -362,12 +390,13 @@ class Simulation:
 
         try:
             if isinstance(vehicle, UserModel):
-                built = build_user_model(vehicle, self.params, self.dt, setup_for, check_rollers)
+                built = build_user_model(
+                    vehicle, self.params, self.dt, setup_for, check_rollers, motion
+                )
             else:
                 built = build_vehicle(
-                    vehicle, self.params, self.dt, setup_for, self.speed, check_rollers,
-                    self.support_motion,
-                )  # fmt: skip
+                    vehicle, self.params, self.dt, setup_for, self.speed, check_rollers, motion
+                )
         except ContactInputError as exc:
             raise ScenarioError(str(exc)) from None
         by_name = {w.name: contacts[id(w.params)] for w in built.wheelsets if contacts}
@@ -526,6 +555,8 @@ class Simulation:
                 f"{MAX_STEPS:.0e} (about 9 h of wall time at ~3e4 steps/s); raise dt (the "
                 f"default is {self.step_limit.default:g} s) or shorten the run"
             )
+        if self.excitation is not None:
+            self.excitation.check_reach(self._pair_x(), duration)
         if speed_profile is not None and self.vehicle is not None:
             raise ScenarioError(
                 "speed_profile prescribes V(t) and vehicle_mass makes V follow the forces: "
@@ -691,8 +722,19 @@ class Simulation:
         else:
             self.data.qvel[Dof.SPIN] += (v - old) / self.params.wheelset.rolling_radius
 
+    def _pair_x(self) -> list[float]:
+        """Each pair's nominal place along the vehicle (its origin's x) [m]."""
+        block = pair_block(self.model)
+        stride = int(block[BlockHeader.PAIR_STRIDE])
+        start = len(BlockHeader) + PairSlot.ORIGIN
+        return [float(block[start + k * stride]) for k in range(self.n_pairs)]
+
     def _write_speed(self, speed: float) -> None:
-        """V [m/s] into the model's contact pairs (the native kernel) and the reference setup."""
+        """V [m/s] into the model's contact pairs (the native kernel) and the reference setup;
+        moved rails keep each wheel's distance continuous (``track.support.retime``)."""
+        if self.excitation is not None or self.roundness is not None:
+            old = float(self.setup.contact[ContactParam.SPEED])
+            retime(self.model, float(self.data.time), old, speed)
         self.setup.contact[ContactParam.SPEED] = speed
         for contact in self._pair_contacts:
             contact[ContactParam.SPEED] = speed
@@ -924,20 +966,57 @@ def _check_profile_options(compiled: bool) -> None:
         )
 
 
+def _roundness(
+    params: Params, speed: float, roundness: OutOfRoundness | None, with_track: bool
+) -> RoundnessExcitation | None:
+    """The out-of-roundness excitation of ``roundness``, or None."""
+    if roundness is None:
+        return None
+    if with_track:
+        raise ScenarioError(
+            "out-of-roundness and a track irregularity in one run are not supported (one "
+            "support table per wheel); run them one at a time"
+        )
+    on_rollers = params.support.kind is not SupportKind.TRACK
+    return RoundnessExcitation(roundness, speed, on_rollers)
+
+
+def _excitation(
+    params: Params, speed: float, track: TrackIrregularity | None, start: float
+) -> RailExcitation | None:
+    """The rails (or rollers) of ``track`` under the pairs, checked against the flange
+    clearance (lateral) and a roller's radius (vertical), or None without a track."""
+    if track is None:
+        return None
+    if not isinstance(track, TrackIrregularity):
+        raise ScenarioError(
+            "irregularity must be a wheelset_mj.track.TrackIrregularity, got "
+            f"{type(track).__name__}"
+        )
+    on_track = params.support.kind is SupportKind.TRACK
+    try:
+        track.require_within(params.flange.clearance, "the flange clearance", ("lateral",))
+        if not on_track:
+            radius = params.support.roller_radius
+            track.require_within(radius, "the roller radius", ("vertical",))
+    except ParameterError as exc:
+        raise ScenarioError(str(exc)) from None
+    b = params.wheelset.contact_half_distance
+    return RailExcitation(track, speed, b, float(start), gauge=on_track)
+
+
 def _build_with_pairs(
     params: Params,
     dt: float,
     setup: ContactSetup,
     profile: np.ndarray | None = None,
-    support_motion: MotionFor | None = None,
+    motion: PairMotion | None = None,
 ) -> BuiltModel:
     """The scene of ``params`` with the wheelset's two contact pairs declared in it
-    (``profile``: the packed profile table of profile pairs; ``support_motion``: their
-    support-motion tables)."""
+    (``profile``: the packed profile table of profile pairs; ``motion``: their supports moved,
+    ``wheelset_mj.track.support``)."""
     spec = build_spec(params, dt)
-    pairs = with_support_motion(
-        wheelset_pairs(WHEELSET_BODY, setup, profile=profile), support_motion
-    )
+    pairs = moved_pairs(wheelset_pairs(WHEELSET_BODY, setup, profile=profile), motion)
     model = declare_pairs(spec, pairs)
     body_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, WHEELSET_BODY)
     roller_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, ROLLER_BODY)

@@ -41,14 +41,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from contact_plugin import (
-    ContactSetup,
-    GeometryParam,
-    SupportKind,
-    SupportMotion,
-    WheelPair,
-    declare_pairs,
-)
+from contact_plugin import ContactSetup, GeometryParam, SupportKind, WheelPair, declare_pairs
 from wheelset_mj.config.params import LoadParams, Params
 from wheelset_mj.errors import ParameterError
 from wheelset_mj.models.builder import WHEELSET_BODY
@@ -60,6 +53,7 @@ from wheelset_mj.models.rig import (
     rig_layout,
     roller_drives,
 )
+from wheelset_mj.track.support import PairMotion, moved_pairs
 from wheelset_mj.vehicles.data import (
     AXES,
     BODY_JOINTS,
@@ -303,16 +297,6 @@ def add_roller_mocap(spec: mujoco.MjSpec, name: str, origin: np.ndarray, params:
         )
 
 
-MotionFor = Callable[[int, tuple[float, float, float]], SupportMotion | None]
-
-
-def with_support_motion(pairs: list[WheelPair], motion_for: MotionFor | None) -> list[WheelPair]:
-    """``pairs`` with each one's support-motion table from ``motion_for(k, origin)``."""
-    if motion_for is None:
-        return pairs
-    return [dataclasses.replace(p, motion=motion_for(k, p.origin)) for k, p in enumerate(pairs)]
-
-
 def build_vehicle(
     vehicle: VehicleData,
     params: Params,
@@ -320,18 +304,16 @@ def build_vehicle(
     setup_for: Callable[[Params], tuple[ContactSetup, np.ndarray | None]],
     speed: float,
     check_rollers: bool = True,
-    support_motion: MotionFor | None = None,
+    motion: PairMotion | None = None,
 ) -> BuiltVehicle:
-    """Compile ``vehicle`` on ``params.support`` with its contact pairs declared.
+    """Compile ``vehicle`` on ``params.support`` with its contact pairs declared (``motion``:
+    their rails or rollers moved, ``wheelset_mj.track.support``).
 
     ``setup_for(params)`` packs one wheelset's contact (the simulation's creep law, kinematics,
     flange and law data; ``forces.build_contact_setup``) and its packed profile table (None:
     the dicone's analytic pairs; a table: profile pairs); ``speed`` V [m/s] is only written
     into the pairs' nominal settings. ``check_rollers=False`` lets ideal roller pairs overlap
-    (only for the mathematical limit r_r -> infinity at a fixed wheelbase).
-    ``support_motion(k, origin)``: pair k's support-motion table (``contact_plugin``'s
-    ``SupportMotion``) from its index and track-frame origin [m], or None (a curve's track
-    under each wheelset, ``wheelset_mj.sim.curve``)."""
+    (only for the mathematical limit r_r -> infinity at a fixed wheelbase)."""
     per_ws = wheelset_params(vehicle, params)
     spec = mujoco.MjSpec()
     spec.option.timestep = timestep
@@ -404,8 +386,7 @@ def build_vehicle(
             for j in sorted(coef):
                 name = mujoco.mj_id2name(probe, mujoco.mjtObj.mjOBJ_JOINT, j)
                 tendon.wrap_joint(name, coef[j])
-    pairs = with_support_motion(pairs, support_motion)
-    model = declare_pairs(spec, pairs, drives)
+    model = declare_pairs(spec, moved_pairs(pairs, motion), drives)
     layout = None
     if driven and rollers:
         layout = rig_layout(
