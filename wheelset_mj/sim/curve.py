@@ -11,10 +11,10 @@ contact, and how each part reaches the model:
   (the outer rail faster). It reaches the kernel as each pair's frame speed
   (``ContactParam.FRAME_SPEED = sigma Omega a0``, subtracted from the wheel's velocity): the
   longitudinal part of the wheel's twist relative to the turning rails at the nominal lever
-  ``a0``. The frame's rotation about the contact normal in the spin creepage (``Omega / V =
-  1 / R``) and the yaw of the track under a wheelset away from the vehicle's reference
-  (``x_i / R``) need the kernel's support-frame channel and are not in this path
-  (``docs/CURVES.md``: their size);
+  ``a0``. On a Simulation built with ``support_motion=curve_motion(curve)`` the kernel's
+  support-frame channel carries the whole twist instead (the frame's rotation about the contact
+  normal in the spin creepage, ``1 / R``, and the local track's yaw ``x_i / R`` and offset under
+  each wheelset; ``docs/CURVES.md``) and the frame speeds stay 0;
 * a rig's emulation of the same curve (``Emulation.RIG``): the roller pair's surface speeds
   ``V (1 -+ a0 / R)`` (the ideal rollers' pair frame speeds, as on track: what independent
   drives give with no speed error; ``speed_error`` adds a relative error to the left roller's
@@ -23,7 +23,9 @@ contact, and how each part reaches the model:
   On a driven rig (rollers on hinges, ``[rig] drive = "independent"``) the speed difference
   is each roller's speed-loop set point instead, ``-V / r_r (1 - sigma a0 / R)``, reached
   through the loop with its own dynamics; a common shaft cannot carry it (refused). Apply the
-  curve after ``Simulation.reset`` (which restores the nominal set points).
+  curve after ``Simulation.reset`` (which restores the nominal set points): ``CurveObserver``
+  does it at the start of a run. A vehicle's roller pairs yaw by ``x_i / R`` through
+  ``rig_pair_yaw_motion``.
 
 Nothing is written without a curve, so a straight run is the model as built.
 """
@@ -154,8 +156,8 @@ def apply_curve(
     if mode is Emulation.TRACK and away and not channel:
         raise ScenarioError(
             f"curve on track: a wheelset at x = {away[0]:g} m from the vehicle's reference "
-            "needs the track's local yaw x/R under it (not in this build); run the single "
-            "wheelset on track, or the vehicle on the rig"
+            "needs the track's local yaw x/R under it; build the Simulation with "
+            "support_motion=curve_motion(curve)"
         )
     omega = curve.yaw_rate
     driven = mode is Emulation.RIG and sim.rig is not None
