@@ -21,6 +21,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "export",
     "traction",
     "spectrum",
+    "curve",
 )
 
 COMMAND_SUMMARIES: dict[str, tuple[str, str]] = {

@@ -17,9 +17,27 @@ A scenario holds what a run needs beyond the parameter set (all keys optional)::
     sample_rate = 1000.0                          # samples per second kept in the Result [Hz]
     flange = true                                 # flange contact on/off
     fastsim_grid = [20, 20]                       # FASTSIM elements (x, y)
+    irregularity = "german:low"                   # track irregularity: a spectrum KIND:LEVEL
+                                                  # (german:low|high, fra:1..6) or a measured
+                                                  # CSV (relative to the scenario file)
+    seed = 0                                      # the spectrum's random phases (>= 0)
+    irregularity_start = 0.0                      # track distance of x = 0 at t = 0 [m]
+    roller_harmonics = [[6, 2e-6, 0.0]]           # rollers' radius harmonics: order,
+                                                  # amplitude [m], phase [rad] (a rig)
+    wheel_harmonics = [[3, 1e-5, 0.0]]            # wheels' radius harmonics (polygons)
+    wheel_flat = [0.04, 2e-4]                     # a wheel flat: length, depth [m]
     [outputs]
     rrd = "run.rrd"                               # recording (relative to the working directory)
     csv = "run.csv"
+    [curve]                                       # a curve along the run (docs/CURVES.md):
+    radius = 600.0                                # R [m]
+    cant = 0.1                                    # h [m], 0..0.2
+    curve_length = 100.0                          # constant-radius length [m]
+    transition = 60.0                             # each clothoid with its cant ramp [m]
+    tangent = 20.0                                # straight before and after [m]
+    hand = "left"                                 # "left" | "right"
+    reverse = false                               # true: a reverse curve
+    start_distance = 0.0                          # where along it the run starts [m]
 
 An unknown key is a ``ScenarioError`` that names it and lists the valid ones.
 
@@ -73,6 +91,13 @@ class Scenario:
     flange: bool = True
     fastsim_grid: tuple[int, int] = (20, 20)
     outputs: dict[str, str] = field(default_factory=dict)
+    irregularity: str | None = None
+    seed: int = 0
+    irregularity_start: float = 0.0
+    roller_harmonics: tuple[tuple[int, float, float], ...] = ()
+    wheel_harmonics: tuple[tuple[int, float, float], ...] = ()
+    wheel_flat: tuple[float, float] | None = None
+    curve: dict[str, Any] = field(default_factory=dict)
 
     def run_config(self) -> RunConfig:
         """The run's settings as the shared record (``wheelset_mj.config.run``)."""
@@ -97,6 +122,37 @@ class Scenario:
 
 _KEYS = tuple(f.name for f in fields(Scenario))
 _OUTPUT_KEYS = ("rrd", "csv")
+CURVE_KEYS = (
+    "radius", "cant", "curve_length", "transition", "tangent", "hand", "reverse",
+    "start_distance",
+)  # fmt: skip
+
+
+def _curve_table(table: Any) -> dict[str, Any]:
+    """The ``[curve]`` table checked for its keys and types (the geometry's own limits are
+    checked where the alignment is built, ``wheelset_mj.track.alignment``)."""
+    if not isinstance(table, dict):
+        raise ScenarioError("scenario key 'curve' must be a table (see the module docstring)")
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        if key not in CURVE_KEYS:
+            raise ScenarioError(
+                f"unknown scenario key 'curve.{key}'; valid keys in [curve]: "
+                f"{', '.join(CURVE_KEYS)}"
+            )
+        if key == "hand":
+            out[key] = _choice("curve.hand", value, ("left", "right"))
+        elif key == "reverse":
+            if not isinstance(value, bool):
+                raise ScenarioError(
+                    f"scenario key 'curve.reverse' must be true or false, got {value!r}"
+                )
+            out[key] = value
+        else:
+            out[key] = _number(f"curve.{key}", value, positive=key in ("radius", "curve_length"))
+    if table and "radius" not in out:
+        raise ScenarioError("scenario key 'curve.radius' is missing; give the curve's radius [m]")
+    return out
 
 
 def _number(name: str, value: Any, *, positive: bool = False, magnitude: float = math.inf) -> float:
@@ -172,7 +228,52 @@ def validate_scenario(s: Scenario) -> Scenario:
         sample_rate=_number("sample_rate", s.sample_rate, positive=True, magnitude=MAX_SAMPLE_RATE),
         fastsim_grid=(int(grid[0]), int(grid[1])),
         outputs={k: str(v) for k, v in s.outputs.items()},
+        irregularity=None if s.irregularity is None else _text("irregularity", s.irregularity),
+        seed=_seed(s.seed),
+        irregularity_start=_number("irregularity_start", s.irregularity_start),
+        roller_harmonics=_harmonics("roller_harmonics", s.roller_harmonics),
+        wheel_harmonics=_harmonics("wheel_harmonics", s.wheel_harmonics),
+        wheel_flat=None if s.wheel_flat is None else _flat(s.wheel_flat),
+        curve=_curve_table(s.curve),
     )
+
+
+def _harmonics(name: str, value: Any) -> tuple[tuple[int, float, float], ...]:
+    """[[order, amplitude [m], phase [rad]], ...] (the phase may be left out)."""
+    out = []
+    for item in value:
+        if not isinstance(item, list | tuple) or len(item) not in (2, 3):
+            raise ScenarioError(
+                f"scenario key '{name}' must be a list of [order, amplitude, phase], got {item!r}"
+            )
+        order = item[0]
+        if isinstance(order, bool) or not isinstance(order, int) or order < 1:
+            raise ScenarioError(f"scenario key '{name}': order must be a whole number >= 1")
+        amplitude = _number(f"{name} amplitude", item[1])
+        phase = _number(f"{name} phase", item[2]) if len(item) == 3 else 0.0
+        out.append((int(order), amplitude, phase))
+    return tuple(out)
+
+
+def _flat(value: Any) -> tuple[float, float]:
+    if not isinstance(value, list | tuple) or len(value) != 2:
+        raise ScenarioError(f"scenario key 'wheel_flat' must be [length, depth] [m], got {value!r}")
+    return (
+        _number("wheel_flat length", value[0], positive=True),
+        _number("wheel_flat depth", value[1], positive=True),
+    )
+
+
+def _seed(value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise ScenarioError(f"scenario key 'seed' must be a whole number >= 0, got {value!r}")
+    return int(value)
+
+
+def _text(name: str, value: Any) -> str:
+    if not isinstance(value, str) or not value:
+        raise ScenarioError(f"scenario key '{name}' must be a non-empty string, got {value!r}")
+    return value
 
 
 def scenario_from_dict(raw: dict[str, Any], base_dir: Path | None = None) -> Scenario:
@@ -187,6 +288,9 @@ def scenario_from_dict(raw: dict[str, Any], base_dir: Path | None = None) -> Sce
         values["set"] = tuple(values["set"])
     if "fastsim_grid" in values:
         values["fastsim_grid"] = tuple(values["fastsim_grid"])
+    for key in ("roller_harmonics", "wheel_harmonics"):
+        if key in values and not isinstance(values[key], list):
+            raise ScenarioError(f"scenario key '{key}' must be a list of [order, amplitude, phase]")
     if "outputs" in values:
         if not isinstance(values["outputs"], dict):
             raise ScenarioError("scenario key 'outputs' must be a table with keys rrd, csv")
@@ -201,6 +305,10 @@ def scenario_from_dict(raw: dict[str, Any], base_dir: Path | None = None) -> Sce
         path = Path(vehicle)
         if path.suffix == ".toml" and not path.is_absolute() and base_dir is not None:
             values["vehicle"] = str((base_dir / path).resolve())
+    irregularity = values.get("irregularity")
+    if isinstance(irregularity, str) and base_dir is not None and ":" not in irregularity:
+        path = Path(irregularity)  # a measured file (a spectrum is KIND:LEVEL)
+        values["irregularity"] = str(path if path.is_absolute() else (base_dir / path).resolve())
     if values.get("params") is not None and base_dir is not None:
         path = Path(str(values["params"]))
         values["params"] = str(path if path.is_absolute() else (base_dir / path).resolve())

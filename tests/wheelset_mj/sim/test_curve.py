@@ -1,0 +1,128 @@
+"""A curve written into a Simulation: what reaches the model, and the one-line errors."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from contact_plugin import ContactParam, pair_contact
+from wheelset_mj.config.params import load_params
+from wheelset_mj.errors import ScenarioError
+from wheelset_mj.sim.curve import apply_curve
+from wheelset_mj.sim.simulation import Simulation
+from wheelset_mj.track.steady_curve import SteadyCurve
+
+
+def test_gravity_and_pair_frame_speeds() -> None:
+    """opt.gravity is the curve's effective gravity (the rig's keeps g vertical); each pair's
+    frame speed is sigma Omega a0: the outer (right) rail of a left-hand curve runs faster."""
+    params = load_params("paper_dicone")
+    curve = SteadyCurve(600.0, 0.1, 30.0)
+    sim = Simulation(params, 30.0)
+    apply_curve(sim, curve)
+    assert np.array_equal(sim.model.opt.gravity, curve.effective_gravity)
+    right = pair_contact(sim.model, 0)[ContactParam.FRAME_SPEED]
+    left = pair_contact(sim.model, 1)[ContactParam.FRAME_SPEED]
+    assert right == pytest.approx(-30.0 * 0.75 / 600.0, rel=1e-15)
+    assert left == pytest.approx(-right, rel=1e-15)
+    apply_curve(sim, curve, "rig")
+    assert sim.model.opt.gravity[2] == -9.81
+
+
+def test_bad_curve_settings_are_one_line() -> None:
+    params = load_params("paper_dicone")
+    sim = Simulation(params, 30.0)
+    for call in (
+        lambda: apply_curve(sim, SteadyCurve(600.0, 0.1, 31.0)),
+        lambda: apply_curve(sim, SteadyCurve(600.0, 0.1, 30.0), "track", speed_error=0.01),
+    ):
+        with pytest.raises(ScenarioError) as info:
+            call()
+        assert "\n" not in str(info.value)
+
+
+@pytest.mark.slow
+def test_run_through_transition_curve_transition() -> None:
+    """1600 m, 110 mm, 45 m/s: along the constant radius the wheelset sits within 1 % of the
+    constant curve's steady state (Newton), and back on the tangent it returns to the centre."""
+    from wheelset_mj.analysis.curving.steady_state import steady_state
+    from wheelset_mj.dofs import Dof
+    from wheelset_mj.sim.curve import AlignmentObserver, CurveObserver
+    from wheelset_mj.track.alignment import curve_alignment
+
+    params = load_params("paper_dicone")
+    track = curve_alignment(1600.0, 0.11, 90.0, 60.0, tangent=20.0)
+    sim = Simulation(params, 45.0)
+    result = sim.run(5.5, sample_rate=500.0, observers=(AlignmentObserver(track),))
+    s = 45.0 * result.time
+    plateau = result.lateral[(s > 120.0) & (s < 165.0)]
+    steady = Simulation(params, 45.0)
+    steady.run(3.0, observers=(CurveObserver(SteadyCurve(1600.0, 0.11, 45.0)),))
+    reference = steady_state(steady).qpos[Dof.LATERAL]
+    assert np.all(np.abs(plateau / reference - 1.0) < 0.01)
+    assert abs(result.lateral[-1]) < 0.02 * abs(reference)
+
+
+def test_scenario_curve_table() -> None:
+    """A scenario's [curve] table: keys checked, the alignment built from it."""
+    from wheelset_mj.config.scenario import scenario_from_dict
+    from wheelset_mj.track.alignment import alignment_from_table
+
+    s = scenario_from_dict({"curve": {"radius": 800.0, "cant": 0.1, "transition": 40.0}})
+    track = alignment_from_table(s.curve)
+    assert track.curvature(20.0 + 40.0 + 1.0) == pytest.approx(1 / 800.0, rel=1e-14)
+    for bad in ({"radius": 800.0, "speed": 3.0}, {"cant": 0.1}, {"radius": 800.0, "hand": "up"}):
+        with pytest.raises(ScenarioError) as info:
+            scenario_from_dict({"curve": bad})
+        assert "\n" not in str(info.value) and "curve" in str(info.value)
+
+
+@pytest.mark.slow
+def test_radius_below_the_bogies_geometric_limit_is_refused() -> None:
+    """The Cooperrider bogie: b = 1.074 m, clearance 9.1 mm, limit b^2 / (4 c) = 31.7 m."""
+    from wheelset_mj.sim.curve import geometric_limit
+
+    params = load_params("cooperrider_bogie").with_support("rollers")
+    sim = Simulation(params, 10.0, vehicle="bogie")
+    assert geometric_limit(sim) == pytest.approx(1.074**2 / (4 * 0.0091), rel=1e-12)
+    with pytest.raises(ScenarioError) as info:
+        apply_curve(sim, SteadyCurve(25.0, 0.0, 10.0), "rig")
+    assert "\n" not in str(info.value) and "geometric limit" in str(info.value)
+
+
+@pytest.mark.slow
+def test_bogie_through_a_transition_on_the_channel() -> None:
+    """The Cooperrider bogie at 40 m/s into a 1600 m / 110 mm curve through a 60 m clothoid,
+    the track under each wheelset from the alignment (the kernel's support-frame channel):
+    over the last 50 m of the constant radius the frame and the leading wheelset sit within
+    2 % of the constant curve's Newton steady state."""
+    import mujoco
+
+    from wheelset_mj.analysis.curving.steady_state import steady_state
+    from wheelset_mj.sim.curve import (
+        AlignmentObserver,
+        CurveObserver,
+        alignment_motion,
+        curve_motion,
+    )
+    from wheelset_mj.track.alignment import curve_alignment
+
+    params = load_params("cooperrider_bogie")
+    speed = 40.0
+    track = curve_alignment(1600.0, 0.11, 120.0, 60.0, tangent=20.0)
+    sim = Simulation(params, speed, vehicle="bogie", support_motion=alignment_motion(track, speed))
+    result = sim.run(6.0, sample_rate=200.0, observers=(AlignmentObserver(track),))
+    curve = SteadyCurve(1600.0, 0.11, speed)
+    steady = Simulation(params, speed, vehicle="bogie", support_motion=curve_motion(curve))
+    steady.run(3.0, observers=(CurveObserver(curve),))
+    state = steady_state(steady)
+    frame = state.qpos[
+        steady.model.jnt_qposadr[
+            mujoco.mj_name2id(steady.model, mujoco.mjtObj.mjOBJ_JOINT, "frame/lateral")
+        ]
+    ]
+    axle = float(steady.data.xpos[steady.fleet.built.wheelsets[0].body, 1])  # type: ignore[union-attr]
+    s = speed * result.time
+    late = (s > 150.0) & (s < 200.0)
+    assert np.all(np.abs(result.bodies["frame"]["lateral"][late] / frame - 1.0) < 0.02)
+    assert np.all(np.abs(result.bodies["axle1"]["lateral"][late] / axle - 1.0) < 0.02)
