@@ -71,6 +71,10 @@ COMMAND_SUMMARIES: dict[str, tuple[str, str]] = {
         "spectrum",
         "Welch PSD of a run's series (simulate --csv or a recording): a PNG and a CSV",
     ),
+    "curve": (
+        "curve",
+        "steady curving (Y, Q, Y/Q, sum Y, T-gamma, angle of attack) on track or rig",
+    ),
 }
 """Module name -> (command name, one-line help), for listing a command without importing it
 (the help must equal the one its ``register`` gives: tests/wheelset_mj/test_cli_lazy.py)."""

@@ -119,6 +119,9 @@ PHYSICAL_OPTIONS: dict[str, str] = {
     "--axle-torque": "torque",
     "--vehicle-mass-per-axle": "mass",
     "--ramp-rate": "acceleration",
+    "--radius": "length",
+    "--cant": "length",
+    "--cant-deficiency": "length",
 }
 """Options that are physical quantities, by dimension: every command reads them through
 ``wheelset_mj.config.units.parse_quantity`` (``5mm``, ``20kN``, ``250km/h``; a plain number is
