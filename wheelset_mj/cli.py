@@ -15,9 +15,8 @@ import os
 import sys
 from collections.abc import Sequence
 
-from contact_plugin import ContactInputError
 from wheelset_mj.commands import COMMAND_MODULES
-from wheelset_mj.errors import WheelsetError
+from wheelset_mj.sim import signals
 
 EXIT_USAGE = 2
 
@@ -51,19 +50,51 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the process exit code."""
+    """Entry point; returns the process exit code. A stop signal (SIGINT, SIGTERM, SIGHUP)
+    wherever it lands ends the command with 128 + the signal and one line
+    (``wheelset_mj.sim.signals``); a run it stops reports "interrupted" in its summary."""
     os.environ.setdefault("MPLBACKEND", "Agg")  # figures are files: no GUI backend (unless set)
+    with signals.command_signals():
+        try:
+            with signals.compiles_deferred():
+                code = _command(argv)
+        except KeyboardInterrupt as exc:
+            signum = signals.consume()
+            return _interrupted(signum if signum is not None else getattr(exc, "signum", None))
+        except Exception:
+            if signals.received() is None:
+                raise
+            return _interrupted(signals.consume())  # a stop signal broke an import or a compile
+        if signals.pending():  # noted but lost on its way (a C callback ate the exception)
+            return _interrupted(signals.consume())
+    return code
+
+
+def _command(argv: Sequence[str] | None) -> int:
+    """Parse ``argv`` and run its sub-command; an error a user can fix is one line and exit 2
+    (unless a stop signal caused it)."""
+    from contact_plugin import ContactInputError
+    from wheelset_mj.errors import WheelsetError
+
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         code: int = args.handler(args)
     except (WheelsetError, ContactInputError) as exc:
+        if signals.received() is not None:
+            raise
         print(f"wheelset-mj: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print("wheelset-mj: interrupted", file=sys.stderr)
-        return 130
     return code
+
+
+def _interrupted(signum: int | None) -> int:
+    """The one line and the exit code of a command a stop signal ended (130 without one)."""
+    import signal
+
+    signum = int(signal.SIGINT) if signum is None else int(signum)
+    print(f"wheelset-mj: interrupted ({signal.Signals(signum).name})", file=sys.stderr)
+    return 128 + signum
 
 
 if __name__ == "__main__":

@@ -4,10 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
-import signal
 import sys
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -26,8 +23,8 @@ from wheelset_mj.config.scenario import (
 )
 from wheelset_mj.config.units import parse_speed
 from wheelset_mj.errors import ScenarioError
+from wheelset_mj.sim import signals
 from wheelset_mj.sim.result import RunStatus
-from wheelset_mj.sim.signals import handling, signals_named
 
 EXIT_CODES = {
     RunStatus.COMPLETED: 0,
@@ -296,19 +293,6 @@ def check_output_path(path: Path, option: str, force: bool) -> Path:
     return path
 
 
-@contextmanager
-def _signals_interrupt() -> Iterator[None]:
-    """SIGTERM and SIGHUP raise KeyboardInterrupt outside the run (while the viewer is served,
-    or before the run), like SIGINT, so every file and the viewer are closed on the way out;
-    during the run ``Simulation.run`` handles all three itself."""
-
-    def handler(signum: int, _frame: object) -> None:
-        raise KeyboardInterrupt(signal.Signals(signum).name)
-
-    with handling(signals_named("SIGTERM", "SIGHUP"), handler):
-        yield
-
-
 def run(args: argparse.Namespace) -> int:
     """Run the scenario, write the requested outputs as it goes, print the summary; the exit
     code says how the run ended (``EXIT_CODES_HELP``)."""
@@ -320,8 +304,7 @@ def run(args: argparse.Namespace) -> int:
             args.vehicle = scenario_vehicle
     if is_general_vehicle(args):
         _refuse_for_vehicles(args)
-    with _signals_interrupt():
-        return _run(args)
+    return _run(args)
 
 
 def _refuse_for_vehicles(args: argparse.Namespace) -> None:
@@ -427,7 +410,7 @@ def _run(args: argparse.Namespace) -> int:
                 )
                 recorder.wait_for_viewer()
             except KeyboardInterrupt:
-                pass
+                signals.consume()  # it ended the serving, as asked
     finally:
         if csv_stream is not None:
             csv_stream.close()

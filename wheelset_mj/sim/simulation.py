@@ -85,6 +85,7 @@ from wheelset_mj.models.builder import (
     roller_quaternion,
 )
 from wheelset_mj.models.rig import DrivenRig, build_scene, is_driven
+from wheelset_mj.sim import signals
 from wheelset_mj.sim.contact_callback import ContactCallback, installed
 from wheelset_mj.sim.limits import (
     check_state,
@@ -98,7 +99,6 @@ from wheelset_mj.sim.profile_contact import ProfileContact, build_profile_contac
 from wheelset_mj.sim.result import POSE_SERIES, WHEEL_SERIES, Result, RunStatus
 from wheelset_mj.sim.ring import BYTES_PER_SAMPLE, RING_SAMPLES, RingArray, RingBuffers
 from wheelset_mj.sim.samples import SampleBuffers
-from wheelset_mj.sim.signals import handling, signals_named
 from wheelset_mj.sim.sliding import check_sliding
 from wheelset_mj.sim.timestep import (
     Integrator,
@@ -115,7 +115,6 @@ from wheelset_mj.vehicles.user_model import UserModel, build_user_model
 MEMORY_BUDGET = 2**30  # [B] kept samples of one run (keep_samples=True): 1 GiB, ~1.58 M samples
 MAX_SPEED = 300.0  # [m/s] the wheel-on-rail record is 157 m/s (TGV, 2007); 1e6 m/s diverged
 MAX_STEPS = 10**9  # steps of one run: about 9 h of wall time at the ~3e4 steps/s of a CLI run
-STOP_SIGNALS = signals_named("SIGINT", "SIGTERM", "SIGHUP")
 _T = TypeVar("_T")
 
 
@@ -194,6 +193,7 @@ class Simulation:
     contact evaluations per step; the time-step guard scales with each one's stability region.
     """
 
+    @signals.deferring  # a stop signal while it builds and compiles ends it, then it is raised
     def __init__(
         self,
         params: Params,
@@ -463,12 +463,17 @@ class Simulation:
         only. The previous handlers are restored afterwards."""
 
         def handler(signum: int, _frame: object) -> None:
-            self.stop_signal = signum
-            name = signal.Signals(signum).name
-            self.stop(f"interrupted ({'Ctrl-C, ' if signum == signal.SIGINT else ''}{name})")
+            signals.note(signum)
+            signals.consume()  # the run's status reports it
+            self._stop_for(signum)
 
-        with handling(STOP_SIGNALS, handler):
+        with signals.handling(signals.STOP_SIGNALS, handler):
             yield
+
+    def _stop_for(self, signum: int) -> None:
+        self.stop_signal = signum
+        name = signal.Signals(signum).name
+        self.stop(f"interrupted ({'Ctrl-C, ' if signum == signal.SIGINT else ''}{name})")
 
     @_one_at_a_time("run")
     def run(
@@ -553,6 +558,10 @@ class Simulation:
             impulses = np.zeros(n_samples) if keep_samples else RingArray(RING_SAMPLES)
             speeds[0], impulses[0] = self.speed, 0.0
         self._record(0)
+        received = signals.received()
+        if signals.pending() and received is not None:  # landed before the run: stop at once
+            signals.consume()
+            self._stop_for(received)
         watchers = ObserverSet(observers)
         failure = watchers.call("start", self) or watchers.call("sample", self, 0)
         status, message, steps, kept = RunStatus.COMPLETED, "completed", 0, 1
@@ -602,8 +611,8 @@ class Simulation:
                     if progress is not None and index % progress_every == 0:
                         progress(index / (n_samples - 1))
         except KeyboardInterrupt:
-            status, message = RunStatus.INTERRUPTED, "interrupted (Ctrl-C)"
-            self.stop_signal = signal.SIGINT
+            self._stop_for(signals.consume() or signal.SIGINT)
+            status, message = RunStatus.INTERRUPTED, self._stop_reason
         wall = time.perf_counter() - start
         first = 0 if keep_samples else max(0, kept - RING_SAMPLES)
         result = self._result(first, kept, status, message, steps, wall)

@@ -90,6 +90,7 @@ from wheelset_mj.output.recorder.entities import (
 )
 from wheelset_mj.output.recorder.patches import PATCH_FORMAT, PatchPainter, patch_classes
 from wheelset_mj.output.recorder.scene import log_static_scene, scene_columns
+from wheelset_mj.sim import signals
 from wheelset_mj.sim.vehicle_series import VehicleSamples
 
 if TYPE_CHECKING:
@@ -305,7 +306,7 @@ class Recorder:
             while self._viewer is not None and self._viewer.poll() is None:
                 time.sleep(poll)
         except KeyboardInterrupt:
-            pass
+            signals.consume()  # the stop signal ended the serving, as documented
         finally:
             self.close()
 
