@@ -19,13 +19,27 @@ from wheelset_mj.sim import signals
 from wheelset_mj.sim.result import RunStatus
 from wheelset_mj.sim.simulation import Simulation
 
-# [s] after the process starts: the imports (to ~0.5 s on this machine), numba's cache loads and
-# the callback's compile (to ~2.5 s), the run (after ~2.5 s); a loaded machine stretches each
-# phase, so the points are spread wide rather than aimed. Before the first point the Python
-# interpreter itself starts (~0.1 s, none of this package's code has run): a signal there gets
-# Python's own default (SIGTERM kills the process, which a shell reports as 143).
-DELAYS = (0.3, 0.4, 0.5, 0.6, 0.75, 0.9, 1.05, 1.2, 1.35, 1.5,
-          1.7, 1.9, 2.1, 2.3, 2.5, 2.8, 3.1, 3.5, 4.0, 5.0)  # fmt: skip
+# [s] after the command's handlers are in (its first lines): the imports (to ~0.5 s on this
+# machine), numba's cache loads and the callback's compile (to ~2.5 s), the run (after that); a
+# loaded machine stretches each phase, so the points are spread wide rather than aimed. Before
+# the handlers the Python interpreter itself starts (~0.1 s, none of this package's code has
+# run): a signal there gets Python's own default (SIGTERM kills the process, which a shell
+# reports as 143), so the clock starts when /proc shows SIGTERM caught.
+DELAYS = (0.0, 0.1, 0.2, 0.3, 0.45, 0.6, 0.75, 0.9, 1.05, 1.2,
+          1.4, 1.6, 1.8, 2.0, 2.3, 2.6, 3.0, 3.5, 4.0, 5.0)  # fmt: skip
+
+
+def _wait_for_handlers(pid: int, timeout: float = 30.0) -> None:
+    """Until the process at ``pid`` catches SIGTERM (``SigCgt`` in /proc/PID/status)."""
+    bit = 1 << (signal.SIGTERM - 1)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        with open(f"/proc/{pid}/status") as status:
+            for line in status:
+                if line.startswith("SigCgt:") and int(line.split()[1], 16) & bit:
+                    return
+        time.sleep(0.005)
+    raise AssertionError("the command never installed its signal handlers")
 
 
 def _stop_at(tmp_path, delay: float, sig: signal.Signals) -> None:
@@ -34,6 +48,7 @@ def _stop_at(tmp_path, delay: float, sig: signal.Signals) -> None:
         [*CLI, "simulate", "--duration", "1000", "--stream", "--json", "--csv", str(csv)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path,
     )  # fmt: skip
+    _wait_for_handlers(proc.pid)
     time.sleep(delay)
     proc.send_signal(sig)
     sent = time.monotonic()
@@ -56,6 +71,7 @@ def _stop_at(tmp_path, delay: float, sig: signal.Signals) -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="needs Linux's /proc")
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_a_stop_signal_anywhere_in_start_up_and_run_stops_cleanly(tmp_path, sig):
     for delay in DELAYS:

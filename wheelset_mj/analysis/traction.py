@@ -18,13 +18,16 @@ hold the rollers at -V/r_r in steady state and their motors carry the torque (``
 
 Gross sliding: a step whose patch has no adhesion left (adhesion fraction below
 ``SLIDING_ADHESION``, FASTSIM and the saturated law) is "sliding": its branch stops there (the
-rest of that branch is skipped) and the curve's ``status`` says so. ``adhesion_limit`` is the
-largest |Tx| per wheel on the curve [N].
+rest of that branch is skipped) and the curve's ``status`` says so. The linear law has no
+friction limit (Tx = -f11 vx without bound): a step where it asks more than mu N of a loaded
+wheel (Coulomb's bound, the adhesion limit) is "sliding" as well, and that step is left out of
+the curve, so the curve never carries more than friction can. ``adhesion_limit`` is the largest
+|Tx| per wheel on the curve [N].
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import mujoco
@@ -201,6 +204,21 @@ def _servo(model: mujoco.MjModel) -> None:
     model.actuator_biasprm[0, :3] = [0.0, 0.0, -SERVO_GAIN]
 
 
+def _beyond_friction(rec: np.ndarray, mu: float) -> Callable[[float], str] | None:
+    """For records ``rec`` ((2, N_WHEEL_OUTPUTS)) of the linear law: the sliding message of
+    a loaded wheel with |Tx| > mu N (as a function of the creepage set point), else None."""
+    for side, name in ((0, "right"), (1, "left")):
+        n, tx = float(rec[side, WheelOut.N]), float(rec[side, WheelOut.TX])
+        if n > 0.0 and abs(tx) > mu * n:
+            return lambda xi, n=n, tx=tx, name=name: (
+                f"the {name} wheel slides at creepage {xi:g}: the linear law asks |Tx| = "
+                f"{abs(tx):.4g} N, beyond mu N = {mu * n:.4g} N (it has no friction limit; "
+                "that step is left out: use a saturating law, e.g. --creep-model saturated, "
+                "for the curve past the adhesion limit)"
+            )
+    return None
+
+
 def traction_curve(
     params: Params,
     creepages: Sequence[float] | np.ndarray,
@@ -252,7 +270,11 @@ def traction_curve(
         rollers.append(np.array(drive_torques(data, 2, n_drives)))
         done.append(float(xi))
         loaded = rec[:, WheelOut.N] > 0.0
-        if sim.creep_model is not CreepModel.LINEAR and np.any(
+        over = _beyond_friction(rec, params.material.friction_coefficient)
+        if sim.creep_model is CreepModel.LINEAR and over is not None:
+            status, message, slid = "sliding", over(xi), True
+            rows.pop(), axle.pop(), rollers.pop(), done.pop()
+        elif sim.creep_model is not CreepModel.LINEAR and np.any(
             loaded & (rec[:, WheelOut.ADHESION] < SLIDING_ADHESION)
         ):
             status = "sliding"
@@ -265,7 +287,7 @@ def traction_curve(
     order = np.argsort(done)
     rows, axle = [rows[i] for i in order], [axle[i] for i in order]
     rollers = [rollers[i] for i in order]
-    rec_all = np.array(rows)
+    rec_all = np.array(rows).reshape(len(rows), 2, -1)
     _, coeffs = nominal_contact(params)
     return TractionCurve(
         support=params.support.kind.value,

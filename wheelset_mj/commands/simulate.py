@@ -239,6 +239,28 @@ def vehicle_summary(metadata: dict[str, Any]) -> dict[str, float]:
     }
 
 
+def _check_axle_torque(torque: float, params: Any, creep_model: Any) -> None:
+    """A torque beyond the adhesion limit 2 mu N r0 (both wheels, static load) with the linear
+    law, which has no friction limit (its creep force would carry any torque), is refused:
+    the run would neither slide nor say so. A saturating law slides (status "sliding")."""
+    if not math.isfinite(torque):
+        raise ScenarioError(f"--axle-torque must be a finite torque [N m], got {torque!r}")
+    law = getattr(creep_model, "value", creep_model)
+    limit = (
+        2.0
+        * params.material.friction_coefficient
+        * params.normal_load_per_wheel
+        * params.wheelset.rolling_radius
+    )
+    if law == "linear" and abs(torque) > limit:
+        raise ScenarioError(
+            f"--axle-torque {torque:g} N m is beyond the adhesion limit 2 mu N r0 = "
+            f"{limit:.4g} N m, and the linear creep law has no friction limit (it would carry "
+            "it without sliding); use a saturating law (--creep-model saturated, fastsim, "
+            f"polach, ...) to see the wheels slide, or a torque within {limit:.4g} N m"
+        )
+
+
 def _set_axle_torque(sim: Any, torque: float) -> None:
     """The axle motor's torque [N m] (``models.rig.AXLE_MOTOR``), held for the whole run."""
     import mujoco
@@ -348,6 +370,8 @@ def _run(args: argparse.Namespace) -> int:
         params = params.with_overrides(overrides)
     if scenario.support is not None:
         params = params.with_support(scenario.support)
+    if args.axle_torque is not None:
+        _check_axle_torque(args.axle_torque, params, scenario.creep_model)
     sim = Simulation(
         params,
         speed=scenario.speed,

@@ -29,7 +29,13 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         choices=("ideal", "common_shaft", "independent"),
         help="roller drive (overrides rig.drive; rollers only)",
     )
-    p.add_argument("--creep-model", default="linear", choices=VALID_CREEP_MODELS)
+    p.add_argument(
+        "--creep-model",
+        default="saturated",
+        choices=VALID_CREEP_MODELS,
+        help="creep law (default saturated: it saturates at mu N; the linear law has no "
+        "friction limit, so its curve stops as sliding where it would ask more than mu N)",
+    )
     p.add_argument(
         "--creepages",
         required=True,
@@ -67,7 +73,8 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"traction on {curve.support} ({curve.drive}, {curve.creep_model}): "
             f"{len(curve.targets)} steps, adhesion limit {curve.adhesion_limit.max():.4g} N "
-            f"(mu N = {curve.mu_n:.4g} N), status {curve.status}",
+            f"(mu N = {curve.mu_n:.4g} N), status {curve.status}"
+            + (f": {curve.message}" if curve.status == "sliding" else ""),
             file=sys.stdout,
         )
     return SLIDING_EXIT if curve.status == "sliding" else 0
