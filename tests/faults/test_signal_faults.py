@@ -102,9 +102,13 @@ def test_a_signal_while_numba_compiles_is_raised_after_the_compile():
         return 2.0 * x
 
     listener = type("Kill", (_KillOnCompile, ev.Listener), {})(signal.SIGTERM)
-    with signals.command_signals(), pytest.raises(signals.Interrupted) as caught:
-        with signals.compiles_deferred(), ev.install_listener("numba:compiler_lock", listener):
-            twice(1.0)
+    with (
+        signals.command_signals(),
+        pytest.raises(signals.Interrupted) as caught,
+        signals.compiles_deferred(),
+        ev.install_listener("numba:compiler_lock", listener),
+    ):
+        twice(1.0)
     assert listener.sent and twice.signatures, "the compile ran to its end"
     assert caught.value.signum == signal.SIGTERM and caught.value.exit_code == 143
 

@@ -27,7 +27,7 @@ the curve, so the curve never carries more than friction can. ``adhesion_limit``
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import mujoco
@@ -204,13 +204,13 @@ def _servo(model: mujoco.MjModel) -> None:
     model.actuator_biasprm[0, :3] = [0.0, 0.0, -SERVO_GAIN]
 
 
-def _beyond_friction(rec: np.ndarray, mu: float) -> Callable[[float], str] | None:
-    """For records ``rec`` ((2, N_WHEEL_OUTPUTS)) of the linear law: the sliding message of
-    a loaded wheel with |Tx| > mu N (as a function of the creepage set point), else None."""
+def _beyond_friction(rec: np.ndarray, mu: float, xi: float) -> str | None:
+    """For records ``rec`` ((2, N_WHEEL_OUTPUTS)) of the linear law at the set point ``xi``:
+    the sliding message of a loaded wheel with |Tx| > mu N, else None."""
     for side, name in ((0, "right"), (1, "left")):
         n, tx = float(rec[side, WheelOut.N]), float(rec[side, WheelOut.TX])
         if n > 0.0 and abs(tx) > mu * n:
-            return lambda xi, n=n, tx=tx, name=name: (
+            return (
                 f"the {name} wheel slides at creepage {xi:g}: the linear law asks |Tx| = "
                 f"{abs(tx):.4g} N, beyond mu N = {mu * n:.4g} N (it has no friction limit; "
                 "that step is left out: use a saturating law, e.g. --creep-model saturated, "
@@ -270,9 +270,9 @@ def traction_curve(
         rollers.append(np.array(drive_torques(data, 2, n_drives)))
         done.append(float(xi))
         loaded = rec[:, WheelOut.N] > 0.0
-        over = _beyond_friction(rec, params.material.friction_coefficient)
+        over = _beyond_friction(rec, params.material.friction_coefficient, float(xi))
         if sim.creep_model is CreepModel.LINEAR and over is not None:
-            status, message, slid = "sliding", over(xi), True
+            status, message, slid = "sliding", over, True
             rows.pop(), axle.pop(), rollers.pop(), done.pop()
         elif sim.creep_model is not CreepModel.LINEAR and np.any(
             loaded & (rec[:, WheelOut.ADHESION] < SLIDING_ADHESION)
