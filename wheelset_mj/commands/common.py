@@ -100,3 +100,35 @@ def _json_safe(value: Any) -> Any:
 def dump_json(payload: dict[str, Any]) -> str:
     """JSON text with non-finite floats as null and numpy scalars as plain numbers."""
     return json.dumps(_json_safe(payload), indent=2)
+
+
+def add_force_argument(p: argparse.ArgumentParser) -> None:
+    """``--force``: overwrite existing output files (refused without it)."""
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+
+
+def checked_output(
+    args: argparse.Namespace,
+    attr: str,
+    option: str,
+    default_name: str | None = None,
+    inputs: tuple[str, ...] = (),
+    create_folder: bool = True,
+) -> str | None:
+    """The output file of option ``attr`` (``--plot``, ``--out``) checked before computing
+    (``wheelset_mj.atomic.check_target``: a folder gets ``default_name`` inside it, an existing
+    file needs ``--force``, an input is never overwritten); stored back in ``args``."""
+    from wheelset_mj.atomic import check_target
+
+    value = getattr(args, attr, None)
+    if not value:
+        return None
+    force = bool(getattr(args, "force", False))
+    target = str(
+        check_target(
+            value, option, force, default_name=default_name, inputs=inputs,
+            create_folder=create_folder,
+        )
+    )  # fmt: skip
+    setattr(args, attr, target)
+    return target

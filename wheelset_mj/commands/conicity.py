@@ -14,7 +14,13 @@ from wheelset_mj.analysis.profile_geometry import (
     equivalent_conicity,
     profile_setup,
 )
-from wheelset_mj.commands.common import dump_json, params_from_args
+from wheelset_mj.atomic import distinct_targets
+from wheelset_mj.commands.common import (
+    add_force_argument,
+    checked_output,
+    dump_json,
+    params_from_args,
+)
 from wheelset_mj.errors import ParameterError
 
 METHOD = (
@@ -40,6 +46,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument("--plot", metavar="FILE.png", help="write the conicity figure (PNG)")
     p.add_argument("--map", metavar="FILE.png", help="write the contact-point map (PNG)")
     p.add_argument("--json", action="store_true", help="print JSON (SI units)")
+    add_force_argument(p)
     p.set_defaults(handler=run)
 
 
@@ -82,6 +89,10 @@ def payload(result: ConicityResult, support: str) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Print the conicity table (or JSON with ``--json``); write the figures asked for."""
+    checked_output(args, "plot", "--plot", default_name="conicity.png")
+    checked_output(args, "map", "--map", default_name="conicity_map.png")
+    if args.plot and args.map:
+        distinct_targets({"--plot": args.plot, "--map": args.map})
     params = params_from_args(args)
     amplitudes = parse_amplitudes(args.amplitudes)
     setup = profile_setup(params)

@@ -11,7 +11,12 @@ import numpy as np
 
 from contact_plugin import CreepLaw, make_creep_model, nominal_contact
 from wheelset_mj.analysis.creep_laws import CreepAxis, CurvePoint, creep_curve
-from wheelset_mj.commands.common import dump_json, params_from_args
+from wheelset_mj.commands.common import (
+    add_force_argument,
+    checked_output,
+    dump_json,
+    params_from_args,
+)
 from wheelset_mj.commands.patch import add_law_arguments, law_from_args
 from wheelset_mj.errors import ScenarioError
 
@@ -52,6 +57,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--json", action="store_true", help="print JSON (SI units)")
     p.add_argument("--plot", metavar="FILE.png", default=None, help="write a PNG figure")
+    add_force_argument(p)
     p.set_defaults(handler=run)
 
 
@@ -85,6 +91,7 @@ def _points(pts: list[CurvePoint]) -> list[dict[str, float]]:
 
 def run(args: argparse.Namespace) -> int:
     """Compute and print (and plot) the curve."""
+    checked_output(args, "plot", "--plot", default_name="creep_curve.png")
     values = parse_range(args.range)
     params = params_from_args(args)
     patch, _ = nominal_contact(params, args.normal_load)

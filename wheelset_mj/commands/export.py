@@ -4,9 +4,10 @@ recording's time series as a table (``wheelset_mj.output.export``)."""
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
-from wheelset_mj.commands.common import dump_json
+from wheelset_mj.commands.common import add_force_argument, checked_output, dump_json
 
 
 def register(sub: Any, parent: argparse.ArgumentParser) -> None:
@@ -33,6 +34,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         "(default: every time series)",
     )
     p.add_argument("--json", action="store_true", help="print rows, columns and status as JSON")
+    add_force_argument(p)
     p.set_defaults(handler=run)
 
 
@@ -40,6 +42,8 @@ def run(args: argparse.Namespace) -> int:
     """Write the table; print where, with its size."""
     from wheelset_mj.output.export import export_recording, summary
 
+    if Path(args.recording).exists():  # else the reader's own one line names it
+        checked_output(args, "out", "--out", inputs=(args.recording,), create_folder=False)
     path, table = export_recording(args.recording, args.out, args.format, args.entities)
     info = summary(table)
     if args.json:

@@ -6,7 +6,12 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from wheelset_mj.commands.common import dump_json, params_from_args
+from wheelset_mj.commands.common import (
+    add_force_argument,
+    checked_output,
+    dump_json,
+    params_from_args,
+)
 
 
 def register(sub: Any, parent: argparse.ArgumentParser) -> None:
@@ -41,11 +46,13 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--plot", metavar="FILE.png", default=None, help="write the ratios figure")
     p.add_argument("--json", action="store_true", help="print the full result as JSON")
+    add_force_argument(p)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the study; print a summary or the JSON payload."""
+    checked_output(args, "plot", "--plot", default_name="rig_design.png")
     from wheelset_mj.analysis.rig_design import parse_radius_range, rig_design
     from wheelset_mj.analysis.scaling.strategies import (
         parse_phi,

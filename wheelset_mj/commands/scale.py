@@ -7,7 +7,13 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from wheelset_mj.commands.common import dump_json, params_from_args
+from wheelset_mj.atomic import write_text
+from wheelset_mj.commands.common import (
+    add_force_argument,
+    checked_output,
+    dump_json,
+    params_from_args,
+)
 from wheelset_mj.errors import ScenarioError
 
 
@@ -38,6 +44,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         help="kinematics of the critical-speed similarity check (default paper)",
     )
     p.add_argument("--json", action="store_true", help="print the similarity report as JSON")
+    add_force_argument(p)
     p.set_defaults(handler=run)
 
 
@@ -62,6 +69,7 @@ def scaled_params_toml(header: list[str], raw: dict[str, dict[str, Any]]) -> str
 
 def run(args: argparse.Namespace) -> int:
     """Scale, check, write the file (if ``--out``) and print a summary or JSON."""
+    checked_output(args, "out", "--out", inputs=(args.params,))
     from wheelset_mj.analysis.scaling.prediction import compare_scaled_rig
     from wheelset_mj.analysis.scaling.strategies import parse_phi, scale_params, strategy_by_name
 
@@ -96,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
     header.append("Scaled from: " + str(params.source))
     text = scaled_params_toml(header, rig.to_dict())
     if args.out:
-        Path(args.out).write_text(text)
+        write_text(args.out, text, "--out")
     if args.json:
         payload = report.to_dict()
         payload["params"] = rig.to_dict()

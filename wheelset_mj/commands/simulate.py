@@ -12,6 +12,7 @@ import numpy as np
 
 from contact_plugin import POLACH_SETS
 from wheelset_mj.analysis.signals import run_frequency
+from wheelset_mj.atomic import distinct_targets
 from wheelset_mj.commands.common import dump_json
 from wheelset_mj.config.params import load_params
 from wheelset_mj.config.scenario import (
@@ -354,6 +355,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.stream and not scenario.outputs:
         raise ScenarioError("--stream keeps only the last samples: add --csv RUN.csv or --out")
     options = {"rrd": "--out", "csv": "--csv"}
+    distinct_targets({options[kind]: path for kind, path in scenario.outputs.items()})
     targets = {
         kind: check_output_path(Path(path), options[kind], args.force)
         for kind, path in scenario.outputs.items()

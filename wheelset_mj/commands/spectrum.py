@@ -9,7 +9,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from wheelset_mj.commands.common import dump_json
+from wheelset_mj.commands.common import add_force_argument, dump_json
 from wheelset_mj.errors import ParameterError
 
 
@@ -45,6 +45,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--out", metavar="PREFIX", help="write PREFIX.csv and PREFIX.png")
     p.add_argument("--json", action="store_true", help="print a summary as JSON (SI units)")
+    add_force_argument(p)
     p.set_defaults(handler=run)
 
 
@@ -73,12 +74,25 @@ def out_paths(prefix: str) -> tuple[Path, Path]:
     return base.with_suffix(".csv"), base.with_suffix(".png")
 
 
+def _checked_out_paths(args: argparse.Namespace) -> tuple[Path, Path]:
+    """``out_paths`` checked before computing: existing files need ``--force``, the run
+    read is never one of them."""
+    from wheelset_mj.atomic import check_target
+
+    csv, png = out_paths(args.out)
+    inputs = (args.run,)
+    return (
+        check_target(csv, "--out", args.force, inputs=inputs),
+        check_target(png, "--out", args.force, inputs=inputs),
+    )
+
+
 def run(args: argparse.Namespace) -> int:
     """Compute the spectra; write and draw them with ``--out``; print a summary."""
     from wheelset_mj.analysis.spectrum import sample_rate, welch_spectrum
     from wheelset_mj.output.spectrum import read_run_table, spectrum_figure, write_spectrum_csv
 
-    paths = out_paths(args.out) if args.out else None
+    paths = _checked_out_paths(args) if args.out else None
     columns, units = read_run_table(args.run, args.entity)
     names = select_columns(list(columns), args.column, bool(args.entity))
     rate = sample_rate(columns["time"])

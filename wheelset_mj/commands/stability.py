@@ -6,7 +6,9 @@ import argparse
 from typing import Any
 
 from wheelset_mj.commands.common import (
+    add_force_argument,
     add_vehicle_arguments,
+    checked_output,
     dump_json,
     is_general_vehicle,
     params_from_args,
@@ -84,6 +86,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     from wheelset_mj.commands import stability_resume  # --out/--resume: the resumable sweep
 
     stability_resume.add_arguments(p)
+    add_force_argument(p)
     p.set_defaults(handler=run)
 
 
@@ -170,6 +173,7 @@ def _run_profiles(args: argparse.Namespace, params: Any, speeds: Any) -> int:
 
 def run(args: argparse.Namespace) -> int:
     """Run the analysis; print a summary line or the JSON payload."""
+    checked_output(args, "plot", "--plot", default_name="stability.png")
     from wheelset_mj.analysis.stability.sweep import ContactFrame
     from wheelset_mj.commands import stability_resume
     from wheelset_mj.config.units import format_speed, parse_speed_range

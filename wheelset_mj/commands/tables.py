@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any
 
 from wheelset_mj.analysis.paper_tables import paper_tables, tables_markdown
-from wheelset_mj.commands.common import params_from_args
+from wheelset_mj.atomic import write_text
+from wheelset_mj.commands.common import add_force_argument, checked_output, params_from_args
 
 
 def register(sub: Any, parent: argparse.ArgumentParser) -> None:
@@ -21,14 +21,16 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         default=None,
         help="write the markdown to this file (default: stdout)",
     )
+    add_force_argument(p)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Print or write the tables (``--support`` is ignored: each table shows both)."""
+    checked_output(args, "out", "--out", inputs=(args.params,))
     text = tables_markdown(paper_tables(params_from_args(args)))
     if args.out:
-        Path(args.out).write_text(text)
+        write_text(args.out, text, "--out")
     else:
         print(text)
     return 0

@@ -6,7 +6,12 @@ import argparse
 import sys
 from typing import Any
 
-from wheelset_mj.commands.common import dump_json, params_from_args
+from wheelset_mj.commands.common import (
+    add_force_argument,
+    checked_output,
+    dump_json,
+    params_from_args,
+)
 from wheelset_mj.config.scenario import VALID_CREEP_MODELS
 
 SLIDING_EXIT = 6  # as simulate's exit code for a sliding run
@@ -46,11 +51,13 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument("--settle", type=float, default=None, help="seconds per step (default: auto)")
     p.add_argument("--plot", metavar="FILE.png", default=None, help="write the curve figure")
     p.add_argument("--json", action="store_true", help="print the curve as JSON")
+    add_force_argument(p)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Measure the curve; print a summary or the JSON payload."""
+    checked_output(args, "plot", "--plot", default_name="traction.png")
     from wheelset_mj.analysis.traction import parse_creepages, traction_curve
     from wheelset_mj.errors import ScenarioError
 

@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from wheelset_mj.atomic import atomic_target, write_with
 from wheelset_mj.config.units import format_speed
 from wheelset_mj.errors import ScenarioError, parse_choice
 from wheelset_mj.output.recorder.reader import RecordingTable, read_recording
@@ -77,7 +78,7 @@ def write_csv(table: RecordingTable, path: str | Path, source: str = "") -> Path
     names = table.names
     header = ",".join(header_name(n, table.units[n]) for n in names)
     data = np.column_stack([table.columns[n] for n in names])
-    with path.open("w", encoding="utf-8") as fh:
+    with atomic_target(path, "--out") as temp, temp.open("w", encoding="utf-8") as fh:
         for line in metadata_lines(table, source):
             fh.write(f"# {line}\n")
         fh.write(header + "\n")
@@ -95,8 +96,8 @@ def write_parquet(table: RecordingTable, path: str | Path) -> Path:
     ]
     schema = pa.schema(fields, metadata={PARQUET_METADATA_KEY: json.dumps(table.metadata).encode()})
     arrays = [pa.array(table.columns[n], type=pa.float64()) for n in table.names]
-    pq.write_table(pa.Table.from_arrays(arrays, schema=schema), str(path))
-    return Path(path)
+    arrow = pa.Table.from_arrays(arrays, schema=schema)
+    return write_with(path, lambda temp: pq.write_table(arrow, str(temp)), "--out")
 
 
 def format_from(value: str | ExportFormat | None, out: str | Path) -> ExportFormat:

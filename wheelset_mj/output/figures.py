@@ -9,6 +9,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from wheelset_mj.atomic import save_figure
+
 if TYPE_CHECKING:
     from wheelset_mj.analysis.hunting.bifurcation import BifurcationResult
     from wheelset_mj.analysis.stability.sweep import StabilityResult
@@ -41,7 +43,7 @@ def plot_stability(results: list[StabilityResult], path: str) -> None:
     fig.colorbar(sc, ax=axes[2])
     axes[0].legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 
@@ -92,7 +94,7 @@ def plot_bifurcation(results: Sequence[BifurcationResult], path: str) -> None:
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 
@@ -110,7 +112,7 @@ def plot_hunting(runs: Sequence[HuntingRun], speed: float, path: str) -> None:
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)
 
 
@@ -144,5 +146,5 @@ def plot_contact_patches(cases: Sequence[PatchCase], path: str) -> None:
             axes[row, col].set_ylabel("y / b")
             axes[row, col].set_aspect("equal")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)

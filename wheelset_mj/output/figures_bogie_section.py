@@ -7,6 +7,8 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+from wheelset_mj.atomic import save_figure
+
 if TYPE_CHECKING:
     from wheelset_mj.output.report.section_bogie import BogieSectionRecord
 
@@ -60,5 +62,5 @@ def plot_bogie_section(record: BogieSectionRecord, path: str) -> None:
     bx.set_title("rig -> track as r_r -> infinity")
     bx.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)

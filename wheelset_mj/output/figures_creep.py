@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from wheelset_mj.atomic import save_figure
+
 if TYPE_CHECKING:
     from wheelset_mj.analysis.creep_laws import CurvePoint
 
@@ -40,5 +42,5 @@ def plot_creep_curves(
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)

@@ -9,6 +9,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
+from wheelset_mj.atomic import save_figure
+
 if TYPE_CHECKING:
     from wheelset_mj.analysis.creep_laws import CurvePoint
     from wheelset_mj.output.report.section_creep_laws import CreepLawsRecord, StripTraction
@@ -105,5 +107,5 @@ def plot_creep_laws(record: CreepLawsRecord, path: str) -> None:
     for k in range(len(cases), panels if cases else 0):
         axes[1, k].set_axis_off()
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)

@@ -7,6 +7,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from wheelset_mj.atomic import save_figure
+
 if TYPE_CHECKING:
     from wheelset_mj.output.report.section_driven import DrivenSectionRecord
 
@@ -50,7 +52,7 @@ def plot_driven(record: DrivenSectionRecord, path: str) -> None:
     bx.grid(True, alpha=0.3)
     bx.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 

@@ -9,6 +9,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from wheelset_mj.atomic import save_figure
+
 if TYPE_CHECKING:
     from contact_plugin import ProfileContactSetup
     from wheelset_mj.analysis.profile_geometry import ConicityResult, GeometryTable
@@ -69,7 +71,7 @@ def contact_map_figure(table: GeometryTable, setup: ProfileContactSetup, path: s
     ax_fn.grid(alpha=0.3)
     fig.tight_layout()
     out = Path(path)
-    fig.savefig(out, dpi=120)
+    save_figure(fig, out, dpi=120)
     plt.close(fig)
     return out
 
@@ -89,6 +91,6 @@ def conicity_figure(results: dict[str, ConicityResult], path: str | Path) -> Pat
     ax.legend()
     fig.tight_layout()
     out = Path(path)
-    fig.savefig(out, dpi=120)
+    save_figure(fig, out, dpi=120)
     plt.close(fig)
     return out

@@ -7,6 +7,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from wheelset_mj.atomic import save_figure
+
 if TYPE_CHECKING:
     from wheelset_mj.analysis.rig_design import RigDesign
 
@@ -54,5 +56,5 @@ def plot_rig_design(design: RigDesign, path: str) -> None:
     ax.set_ylabel("patch and Kalker coefficients, rollers / track [-]")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)

@@ -8,6 +8,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from wheelset_mj.atomic import save_figure
+
 if TYPE_CHECKING:
     from wheelset_mj.analysis.traction import TractionCurve
 
@@ -41,7 +43,7 @@ def plot_traction(
     ax.set_title("traction curves (dashed: the creep law; dotted: mu N)")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 

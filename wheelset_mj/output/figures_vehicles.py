@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from wheelset_mj.atomic import save_figure
+
 if TYPE_CHECKING:
     from wheelset_mj.output.report.section_vehicles import VehicleSectionRecord
 
@@ -31,7 +33,7 @@ def plot_vehicles(record: VehicleSectionRecord, path: str) -> None:
     axes[0].set_ylabel("V_c(rig) / V_c(track) [-]")
     axes[0].legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 

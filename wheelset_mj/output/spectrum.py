@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from wheelset_mj.analysis.spectrum import PowerSpectrum
+from wheelset_mj.atomic import save_figure, write_with
 from wheelset_mj.errors import ScenarioError
 
 
@@ -78,8 +79,13 @@ def write_spectrum_csv(spectra: Sequence[PowerSpectrum], path: str | Path) -> Pa
         raise ScenarioError("spectra of different frequency grids cannot share one CSV")
     header = ",".join(["frequency [Hz]", *(spectrum_header(s) for s in spectra)])
     table = np.column_stack([grid, *(s.psd for s in spectra)])
-    np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.10g")
-    return path
+    return write_with(
+        path,
+        lambda temp: np.savetxt(
+            temp, table, delimiter=",", header=header, comments="", fmt="%.10g"
+        ),
+        "--out",
+    )
 
 
 def _pyplot() -> Any:
@@ -109,7 +115,7 @@ def spectrum_figure(spectra: Sequence[PowerSpectrum], path: str | Path, title: s
     ax.legend(fontsize=8)
     fig.tight_layout()
     path = Path(path)
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)
     return path
 

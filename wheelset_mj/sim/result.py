@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from contact_plugin import WheelOut
+from wheelset_mj.atomic import write_with
 from wheelset_mj.dofs import Dof
 
 
@@ -123,5 +124,10 @@ class Result:
         path = Path(path)
         cols = self.columns()
         data = np.column_stack(list(cols.values())) if self.time.size else np.empty((0, len(cols)))
-        np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt="%.12g")
-        return path
+        header = ",".join(cols)
+        return write_with(
+            path,
+            lambda temp: np.savetxt(
+                temp, data, delimiter=",", header=header, comments="", fmt="%.12g"
+            ),
+        )

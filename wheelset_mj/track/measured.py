@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wheelset_mj.atomic import write_with
 from wheelset_mj.errors import ScenarioError
 from wheelset_mj.track.irregularity import CHANNELS, TrackIrregularity
 
@@ -139,8 +140,12 @@ def write_irregularity_csv(track: TrackIrregularity, path: str | Path, unit: str
     scale = 1.0 / LENGTH_UNITS[unit]
     header = ",".join([f"{DISTANCE} [m]", *(f"{c} [{unit}]" for c in CHANNELS)])
     table = np.column_stack([track.distance, *(track.channel(c) * scale for c in CHANNELS)])
-    np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.12g")
-    return path
+    return write_with(
+        path,
+        lambda temp: np.savetxt(
+            temp, table, delimiter=",", header=header, comments="", fmt="%.12g"
+        ),
+    )
 
 
 __all__ = ["read_irregularity_csv", "write_irregularity_csv"]

@@ -103,7 +103,10 @@ def test_entities_select_columns_and_bad_input_is_one_line(
     for argv, message in (
         (["export", str(tmp_path / "missing.rrd"), "--out", str(out)], "not found"),
         (["export", str(live), "--out", str(tmp_path / "x.txt")], "--format"),
-        (["export", str(live), "--out", str(out), "--entities", "series/nothing"], "unknown"),
+        (  # an existing --out needs --force
+            ["export", str(live), "--out", str(out), "--force", "--entities", "series/nothing"],
+            "unknown",
+        ),
         (["export", str(live), "--out", str(tmp_path / "no" / "x.csv")], "does not exist"),
     ):
         assert main(argv) == 2

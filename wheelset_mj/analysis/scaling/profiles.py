@@ -27,6 +27,7 @@ import numpy as np
 
 from contact_plugin import ProfileKind, ProfileParams, read_profile
 from wheelset_mj.analysis.profile_geometry import resolve_profile
+from wheelset_mj.atomic import write_text
 from wheelset_mj.errors import ParameterError
 
 __all__ = ["LENGTH_FIELDS", "scale_profiles", "scaled_profile_file"]
@@ -59,15 +60,7 @@ def scaled_profile_file(
         header.append(f"# {note}")
     ys, zs = (np.asarray(c, dtype=np.float64) / length_factor for c in (data.y, data.z))
     rows = [f"{float(y)!r} {float(z)!r}" for y, z in zip(ys, zs, strict=True)]
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text("\n".join(header + rows) + "\n")
-    except OSError as exc:
-        raise ParameterError(
-            f"cannot write the scaled profile {path} ({exc.strerror or exc}); choose a "
-            "writable folder for the scaled set"
-        ) from None
-    return path
+    return write_text(path, "\n".join(header + rows) + "\n", "the scaled profile")
 
 
 def scale_profiles(

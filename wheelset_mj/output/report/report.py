@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from wheelset_mj.atomic import write_text
 from wheelset_mj.config.params import Params
 from wheelset_mj.output import figures
 from wheelset_mj.output.figures_bogie_section import plot_bogie_section
@@ -218,7 +219,7 @@ def make_report(
         rc.log(f"compare: [{index}/{len(steps)}] {name}", progress)
         step()
     path = out / "report.md"
-    path.write_text(report.markdown())
+    write_text(path, report.markdown(), "--out")
     rc.log(f"compare: wrote {path} in {time.perf_counter() - start:.1f} s", progress)
     return report
 
