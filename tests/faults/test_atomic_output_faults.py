@@ -181,3 +181,18 @@ def test_two_outputs_on_one_path_are_refused(tmp_path, capsys):
     code = main(["simulate", "--duration", "0.02", "--csv", str(same), "--out", str(same)])
     assert code == 2 and "both name" in one_line_error(capsys.readouterr().err)
     assert not same.exists()
+
+
+@pytest.mark.parametrize("content", [b"my notes, no newline", b"\x89PNG\r\n\x1a\x00binary"])
+def test_resume_refuses_a_foreign_file_and_leaves_it_whole(tmp_path, content):
+    from wheelset_mj.analysis.hunting.results import ResultsFile
+    from wheelset_mj.analysis.stability.resume import SweepFile
+    from wheelset_mj.errors import ScenarioError
+
+    path = tmp_path / "foreign.jsonl"
+    path.write_bytes(content)
+    with pytest.raises(ScenarioError, match="not a bifurcation results file"):
+        ResultsFile.open(path, resume=True)
+    with pytest.raises(ScenarioError, match="not a stability sweep file"):
+        SweepFile.open(path, {"speeds": [1.0]}, resume=True)
+    assert path.read_bytes() == content

@@ -121,7 +121,9 @@ def _read(path: Path) -> tuple[dict[str, RunOutcome], int]:
     end = data.rfind(b"\n") + 1  # a torn last line (no newline) is dropped
     lines = data[:end].decode("utf-8", errors="replace").splitlines()
     finished: dict[str, RunOutcome] = {}
-    if not lines:
+    if not lines:  # empty, or the header's own write torn; anything else is not ours
+        if data and not (json.dumps(HEADER) + "\n").encode().startswith(data):
+            raise ScenarioError(f"{path} is not a bifurcation results file (line 1): remove it")
         return finished, 0
     try:
         header = json.loads(lines[0])

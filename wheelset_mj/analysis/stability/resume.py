@@ -140,7 +140,12 @@ def _read(path: Path, settings: dict[str, Any]) -> tuple[dict[float, Point], int
     data = path.read_bytes()
     end = data.rfind(b"\n") + 1
     lines = data[:end].decode("utf-8", errors="replace").splitlines()
-    if not lines:
+    if not lines:  # empty, or this sweep's header torn as it was written; else not ours
+        ours = {"format": HEADER_FORMAT, "version": VERSION, "settings": settings}
+        if data and not (json.dumps(ours, allow_nan=False) + "\n").encode().startswith(data):
+            raise ScenarioError(
+                f"--resume: {path} is not a stability sweep file (line 1): remove it"
+            )
         return {}, 0
     try:
         header = json.loads(lines[0])
