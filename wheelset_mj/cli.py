@@ -19,6 +19,7 @@ from wheelset_mj.commands import COMMAND_MODULES
 from wheelset_mj.sim import signals
 
 EXIT_USAGE = 2
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE
 
 
 def package_version() -> str:
@@ -58,6 +59,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             with signals.compiles_deferred():
                 code = _command(argv)
+        except BrokenPipeError:
+            return _broken_pipe()
         except KeyboardInterrupt as exc:
             signum = signals.consume()
             return _interrupted(signum if signum is not None else getattr(exc, "signum", None))
@@ -86,6 +89,16 @@ def _command(argv: Sequence[str] | None) -> int:
         print(f"wheelset-mj: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
     return code
+
+
+def _broken_pipe() -> int:
+    """stdout's reader went away (``wheelset-mj ... | head``): one line, exit 141 (128 +
+    SIGPIPE, as a shell tool killed by it); stdout points at the null device so the
+    interpreter's final flush does not fail again."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    print("wheelset-mj: error: the output's reader closed it (broken pipe)", file=sys.stderr)
+    return EXIT_BROKEN_PIPE
 
 
 def _interrupted(signum: int | None) -> int:

@@ -20,7 +20,8 @@ Sweeps survive: every finished run is written as it completes to a results file 
 ``--results FILE``; default ``<stem>.jsonl`` beside the diagram in ``--out``, else in the current
 folder); ``--resume`` continues from it, running only the runs it lacks (the JSON is then that of
 an uninterrupted sweep). A run whose worker died is retried once, then kept as failed while the
-sweep goes on. Ctrl-C stops at once, keeps the finished runs and exits with code 130 and one line
+sweep goes on (the command then exits with code 5 and one line counting them). Ctrl-C stops at
+once, keeps the finished runs and exits with code 130 and one line
 saying how to resume. Outputs are checked (writable) before the computation starts.
 """
 
@@ -141,11 +142,13 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
 
 
 EXIT_INTERRUPTED = 130  # Ctrl-C: the finished runs are kept in the results file
+EXIT_RUNS_FAILED = 5  # as simulate's "failed": some runs failed twice (the others are kept)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the analysis; print a summary per support or the JSON payload."""
     from wheelset_mj.analysis.hunting.bifurcation import ResultsFile, SweepInterrupted, analyse
+    from wheelset_mj.analysis.hunting.parallel import check_scheduler_address
     from wheelset_mj.analysis.profile_hunting import LINEAR_METHOD, analyse_profiles
     from wheelset_mj.config.units import parse_speed_range
     from wheelset_mj.output.figures import plot_bifurcation
@@ -177,6 +180,8 @@ def run(args: argparse.Namespace) -> int:
     plot_path = None
     if args.out:
         plot_path = _writable_file(Path(args.out) / f"{stem}.png", "--out")
+    if args.scheduler is not None:
+        check_scheduler_address(args.scheduler)
     results: ResultsFile | None = None
     if args.method == "sweep":
         default = Path(args.out) if args.out else Path.cwd()
@@ -232,12 +237,18 @@ def run(args: argparse.Namespace) -> int:
             kept += 2 * len(speeds) - result.failed_runs
             results_list.append(result)
     failed = sum(r.failed_runs for r in results_list)
-    if failed and results is not None:
+    if failed:
+        retry = (
+            "run the same command with --resume to retry them"
+            if results is not None
+            else "fix the cause and run again"
+        )
         print(
-            f"wheelset-mj: warning: {failed} of {total} runs failed twice (their message is in "
-            f"the JSON); run the same command with --resume to retry them",
+            f"wheelset-mj: error: {failed} of {total} runs failed twice (their message is in "
+            f"the JSON); {retry}",
             file=sys.stderr,
         )
+    code = EXIT_RUNS_FAILED if failed else 0
     if plot_path is not None:
         plot_bifurcation(results_list, str(plot_path))
     payloads = [r.to_dict() for r in results_list]
@@ -256,7 +267,7 @@ def run(args: argparse.Namespace) -> int:
         if results is not None:
             payload["results"] = str(results.path)
         print(dump_json(payload))
-        return 0
+        return code
     for d in payloads:
         nonlinear = _speed(d["nonlinear_critical_speed"], d["nonlinear_reason"])
         if d["nonlinear_critical_bracket"] is not None:
@@ -286,7 +297,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"diagram: {plot_path}")
     if results is not None:
         print(f"results: {results.path}")
-    return 0
+    return code
 
 
 def _refuse_for_vehicles(args: argparse.Namespace) -> None:

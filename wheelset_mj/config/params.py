@@ -366,9 +366,15 @@ def read_toml_file(
     if not path.is_file():
         raise error(f"{what} file not found: {path} (pass an existing TOML file)")
     try:
-        return tomllib.loads(path.read_text())
+        return tomllib.loads(path.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise error(f"{path}: not valid TOML ({exc})") from None
+    except UnicodeDecodeError as exc:
+        raise error(
+            f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason}); TOML files are UTF-8"
+        ) from None
+    except OSError as exc:
+        raise error(f"{what} file {path}: cannot be read ({exc.strerror or exc})") from None
 
 
 def resolve_params_path(path: str | Path | None) -> Path:

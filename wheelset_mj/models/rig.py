@@ -344,7 +344,8 @@ class DrivenRig:
         """The recorded ``roller_speed`` and ``roller_torque`` of samples ``first..kept-1``."""
         n_drives = self.layout.n_drives
         speeds = np.array(self._speeds[first:kept]).reshape(-1, len(self.layout.shaft_of_side))
-        torques = np.array(self._torques[first:kept]).reshape(-1, n_drives)
+        rows = len(speeds)  # reshape(-1, 0) cannot infer the rows of a free-wheeling rig
+        torques = np.array(self._torques[first:kept]).reshape(rows, n_drives)
         return {"roller_speed": speeds, "roller_torque": torques}
 
 

@@ -98,6 +98,7 @@ def map_runs(
     if jobs is not None and jobs < 1:
         raise ScenarioError(f"jobs must be >= 1, got {jobs}")
     if scheduler is not None:
+        check_scheduler_address(scheduler)
         _require_distributed()
     total = len(specs)
     outcomes: list[RunOutcome] = []
@@ -340,13 +341,34 @@ def _require_distributed() -> None:
         ) from None
 
 
+def check_scheduler_address(address: str) -> None:
+    """``--scheduler`` must be ``[tcp://|tls://]HOST:PORT`` (PORT 1-65535): refused in one line
+    before anything starts, not a traceback from deep in dask."""
+    rest = address.split("://", 1)[1] if "://" in address else address
+    scheme = address.split("://", 1)[0] if "://" in address else "tcp"
+    host, _, port = rest.rpartition(":")
+    if scheme not in ("tcp", "tls", "inproc", "ws", "wss") or not host or not port.isdigit():
+        raise WheelsetError(
+            f"--scheduler {address!r} is not a scheduler address: give tcp://HOST:PORT, "
+            "e.g. tcp://127.0.0.1:8786"
+        )
+    if not 0 < int(port) < 65536:
+        raise WheelsetError(f"--scheduler {address!r}: the port must be 1-65535")
+
+
 def _map_dask(specs: Sequence[RunSpec], address: str, done: Callable[[int, Any], None]) -> None:
     """Each spec as one dask task; a task that errs (worker lost, scheduler lost, the run
     raised) is resubmitted once, then recorded failed; an input error stops the map."""
     from distributed import Client
     from distributed import as_completed as dask_as_completed
 
-    client = Client(address, timeout="20s")
+    try:
+        client = Client(address, timeout="20s")
+    except (OSError, TimeoutError) as exc:
+        raise WheelsetError(
+            f"--scheduler {address}: cannot connect ({_one_line(exc)}); start the scheduler "
+            "(dask scheduler) or give its address"
+        ) from None
     try:
         index_of: dict[Any, int] = {}
         attempts = [1] * len(specs)

@@ -36,13 +36,23 @@ class ResultsFile:
     """An open results file (append mode). ``ResultsFile.open(path, resume)``: a new file, or
     (``resume``) the finished runs of an existing one; refuses to overwrite a file without
     ``resume`` and raises ``ScenarioError`` (one line, naming the path) when the file cannot be
-    written or is not a results file."""
+    written or is not a results file. A file this opening created is removed again when the
+    ``with`` block ends by an error (not Ctrl-C) before any run was written: a refused sweep
+    leaves nothing behind to block the next one."""
 
-    def __init__(self, path: Path, stream: IO[str], finished: dict[str, RunOutcome]) -> None:
+    def __init__(
+        self,
+        path: Path,
+        stream: IO[str],
+        finished: dict[str, RunOutcome],
+        created: bool = False,
+    ) -> None:
         self.path = path
         self._stream = stream
         self._finished = finished
         self.resumed = len(finished)  # finished runs found on opening
+        self._created = created
+        self._written = 0
 
     @classmethod
     def open(cls, path: str | os.PathLike[str], resume: bool = False) -> ResultsFile:
@@ -72,7 +82,7 @@ class ResultsFile:
                 f"results file {p} cannot be written ({exc.strerror or exc}): "
                 "choose a writable path (--results or --out)"
             ) from None
-        return cls(p, stream, finished)
+        return cls(p, stream, finished, created=not exists)
 
     def finished(self, spec: RunSpec) -> RunOutcome | None:
         """The finished (not failed) outcome of ``spec`` in this file, or None."""
@@ -92,6 +102,7 @@ class ResultsFile:
         }
         self._stream.write(json.dumps(record, allow_nan=False) + "\n")
         _sync(self._stream)
+        self._written += 1
         if not outcome.failed:
             self._finished[key] = outcome
 
@@ -108,6 +119,9 @@ class ResultsFile:
         tb: TracebackType | None,
     ) -> None:
         self.close()
+        refused = kind is not None and not issubclass(kind, KeyboardInterrupt)
+        if refused and self._created and self._written == 0:
+            self.path.unlink(missing_ok=True)
 
 
 def _sync(stream: IO[str]) -> None:
