@@ -68,7 +68,7 @@ class FlangeParams:
 
 
 class ContactParams(Protocol):
-    """What the contact code needs of a parameter set (``wheelset_mj.config.Params`` is one).
+    """What the contact code needs of a parameter set (``wheelset_mj.config.params.Params`` is one).
 
     ``normal_load_per_wheel`` [N] is the static load per wheel; ``support_radius`` r_r [m]
     (``math.inf`` on track) and ``support_curvature`` 1/r_r [1/m] describe the support's

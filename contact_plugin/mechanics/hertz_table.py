@@ -78,7 +78,7 @@ _TABLE: list[np.ndarray] = []
 
 
 def hertz_table() -> np.ndarray:
-    """The default table (built once per process, about 0.3 s)."""
+    """The default table (built once per process)."""
     if not _TABLE:
         _TABLE.append(build_hertz_table())
     return _TABLE[0]

@@ -2,11 +2,10 @@
 continued after an interruption (``wheelset_mj.analysis.stability.resume``).
 
 Only the wheelset's linear models sweep every speed of ``--speeds`` (closed-form, numerical,
-full-order: at the finest grid, 1e5 speeds, measured 25 s, 18 s and 135 s of wall time). The
-other paths of ``stability`` are refused with ``--out`` because they have nothing worth
-resuming: the bogie evaluates at most 40 bracket speeds and refines one crossing (8.4 s at the
-finest grid, start-up included), a ``[profiles]`` set 6.8 s, and the driven rig's table is one
-critical-speed search per drive and inertia factor on its own grid.
+full-order; ``scripts/bench_stability.py`` times them). The other paths of ``stability`` are
+refused with ``--out`` because they have nothing worth resuming: the bogie evaluates at most
+40 bracket speeds and refines one crossing, a ``[profiles]`` set likewise, and the driven
+rig's table is one critical-speed search per drive and inertia factor on its own grid.
 """
 
 from __future__ import annotations

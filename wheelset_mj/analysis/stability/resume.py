@@ -1,11 +1,10 @@
 """A linear stability sweep that survives: each speed written as it is computed (JSON lines),
 ``--resume`` continuing from the file, the final result equal to an uninterrupted sweep's.
 
-Why: a sweep of the wheelset's linear models costs per speed about 2 us (closed form) to
-0.7 ms (full-order: the force model re-linearised at each speed); at the finest grid
-``parse_speed_range`` allows (1e5 speeds) a full-order sweep took 135 s. ``stability --out
-FILE --resume`` keeps what was computed when it is stopped (Ctrl-C, a kill) and computes only
-the rest.
+Why: at the finest grid ``parse_speed_range`` allows (1e5 speeds) a full-order sweep (the
+force model re-linearised at each speed) runs for minutes (``scripts/bench_stability.py``
+times the models). ``stability --out FILE --resume`` keeps what was computed when it is
+stopped (Ctrl-C, a kill) and computes only the rest.
 
 The file (like ``wheelset_mj.analysis.hunting.results``): line 1 is a header ``{"format":
 "wheelset-mj stability sweep", "version": 1, "settings": {...}}`` naming everything the numbers

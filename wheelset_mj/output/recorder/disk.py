@@ -15,7 +15,7 @@ naming the recording) at the chunk where it happens, keeping what was written re
   (``STATUS_BYTES``). While the free space also holds every byte sent since the last flush
   (``pending``, which rerun's writer may not have written yet) nothing is flushed; otherwise
   (and every ``FLUSH_EVERY`` chunks) the recording is flushed first, so that the free space is
-  current (a flush blocks for 2-3 ms: 2 % of a fast CLI run at one per chunk). If the chunk
+  current (a flush blocks: ``scripts/bench_recorder.py`` measures it). If the chunk
   does not fit, it is not sent: ``OSError(ENOSPC)``; the recorder then logs the status and
   closes, so the file ends with its status and footer (readable up to the last chunk sent);
 - a flush that fails (the disk filled by someone else, the file removed) is an ``OSError``
@@ -23,7 +23,7 @@ naming the recording) at the chunk where it happens, keeping what was written re
   messages: readable, without the footer; at most ``FLUSH_EVERY`` chunks back, and the last
   chunk once the disk is tight, as flushes are then made before every chunk) and abandoned;
 - after ``disconnect`` (``verify``) the file must read back with rerun's own reader: its
-  footer and manifest (``RrdReader(path).store()``, about 5 ms); if not (the footer did not
+  footer and manifest (``RrdReader(path).store()``); if not (the footer did not
   fit: rerun's ``disconnect`` reports nothing), ``OSError`` (EIO) and the file is cut back to
   its size at the last flush (the status included, no footer).
 """

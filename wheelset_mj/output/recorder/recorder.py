@@ -124,11 +124,11 @@ class Recorder:
     series_rate     time-series rows per simulated second [Hz] (default 250: 50 per cycle of
                     5 Hz hunting), or None for every sample of the run
     patch_rate      contact-patch images per simulated second [Hz], >= 0 (0 disables them);
-                    default 5 Hz (a pair of images costs about 60 us)
+                    default 5 Hz
     chunk_samples   samples per chunk sent, >= 1: a kill -9 loses at most the samples of one
                     chunk; a Ctrl-C or ``sim.stop()`` loses nothing (``finish`` sends the rest).
-                    Default 4000 (4 s at the default 1 kHz sample rate): a chunk costs about
-                    1 ms plus 0.5 us per sample (scripts/bench_recorder.py)
+                    Default 4000 (4 s at the default 1 kHz sample rate); what a chunk costs:
+                    scripts/bench_recorder.py
     serve           also serve the web viewer on 127.0.0.1 (see ``viewer_url``; ``close()``)
     application_id  rerun application id
     force_scale     arrow length per newton [m/N], default 5e-6 (5 mm per kN)
@@ -206,7 +206,7 @@ class Recorder:
     def sample(self, sim: Simulation, index: int) -> None:
         """Per kept sample: a patch image when due; a chunk of series every ``chunk_samples``."""
         s = sim.samples
-        assert not isinstance(s, VehicleSamples)  # a vehicle: wheelset_mj.output.recorder.fleet
+        assert not isinstance(s, VehicleSamples)  # a vehicle: wheelset_mj.output.recorder.vehicle
         if s.time[index] >= self._painter.threshold:  # = painter.due, without a call per sample
             self._add_patches(index, float(s.time[index]), s.wheels[index])
         # The newest sample is held back, so ``finish`` always has the run's last sample to
@@ -388,7 +388,7 @@ class Recorder:
         """Send samples [i0, i1) (series; the scene at ``scene_rate``, and at the last sample
         when ``final``; the patch images taken in that range) as ONE Arrow record batch (one
         rerun call: columns a row lacks are null). Before it, ``DiskGuard.check_room`` flushes
-        what was sent (0.6 ms, 1.5 ms blocking, per chunk) and raises ``OSError`` if the disk
+        what was sent and raises ``OSError`` if the disk
         cannot hold this chunk and the footer (``disk``); ``close`` waits for everything."""
         if i1 <= i0:
             return

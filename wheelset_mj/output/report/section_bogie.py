@@ -37,10 +37,9 @@ critical speed by ``brentq`` on the least-damped hunting eigenvalue), through
   being the resolution of the nonlinear critical speed.
 
 The wheelsets use the report's parameter set when it is the bogie's own (``cooperrider_bogie``,
-overrides kept), else the bogie's own set. ``compute`` takes ~10 s on one core for the
-linear part and ~55 s more for the 40 nonlinear runs on ``NONLINEAR_JOBS`` = 2 processes
-(measured with the 2 cores shared with other work: the runs' own wall times sum to ~104 s);
-``render`` formats the record (its ratios and percentages are quotients of the record's
+overrides kept), else the bogie's own set. ``compute`` runs the linear part on one core and
+the 40 nonlinear runs on ``NONLINEAR_JOBS`` = 2 processes (its record keeps their wall time,
+``nonlinear_seconds``); ``render`` formats the record (its ratios and percentages are quotients of the record's
 numbers) and computes nothing else. SI units; km/h beside m/s.
 """
 
@@ -333,7 +332,7 @@ def nonlinear_cases(
 
 def compute(params: Params, progress: Callable[[str], None] | None = None) -> BogieSectionRecord:
     """The bogie's critical speeds on track and rig, the single wheelset's, the r_r -> infinity
-    study, the benchmark status (~10 s) and the nonlinear sweeps (~55 s on 2 processes)."""
+    study, the benchmark status and the nonlinear sweeps (on 2 processes)."""
 
     def say(text: str) -> None:
         if progress is not None:

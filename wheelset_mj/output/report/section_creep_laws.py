@@ -29,10 +29,10 @@ pressure-weighted RMS of the traction error,
 p0 = 3N / (2 pi a b), elementwise (the three grids have the same strips and nx elements per
 strip; the exact solver's element centres lie within 0.3 % of a of FASTSIM's, 1.8 % on the two
 outermost strips, whose half-lengths it fits to the ellipse), and the centre strip's (j = ny // 2,
-y = b / ny) traction series for the figure. About 0.5 s for both cases.
+y = b / ny) traction series for the figure.
 
-The exact reference here is the 20 x 20 strip grid (about 3 s for all cases; the analysis'
-default 40 x 40 takes about 50 s). Measured once for the reference parameters: the 20 x 20
+The exact reference here is the 20 x 20 strip grid (the analysis' default 40 x 40 costs
+about (40/20)^6 = 64 times as much: the dense solve grows as (NX NY)^3). Measured once for the reference parameters: the 20 x 20
 resultants differ from 40 x 40 by at most 1.1 % (Table 4, heavier load), which bounds how
 finely the deviations below can be read.
 """
@@ -196,7 +196,7 @@ def _load_table() -> CreepTable | None:
 
 def compute(params: Params, progress: Callable[[str], None] | None = None) -> CreepLawsRecord:
     """Every law of ``LAWS`` on the paper's cases beside the exact solver (``EXACT_GRID``),
-    and the lateral creep curves of ``CURVE_LAWS`` and the exact theory; about 5 s."""
+    and the lateral creep curves of ``CURVE_LAWS`` and the exact theory."""
     start = time.perf_counter()
     if progress is not None:
         progress("compare: creep laws vs the exact theory (paper's Tables 3-4 cases)")

@@ -153,7 +153,7 @@ def hunting_case(params: Params, speed: float) -> HuntingCase:
 
 
 def compute(params: Params, progress: Callable[[str], None] | None = None) -> DrivenSectionRecord:
-    """The drive x inertia critical speeds and the four traction tests of ``params`` (~20 s)."""
+    """The drive x inertia critical speeds and the four traction tests of ``params``."""
     table = critical_speeds(params, inertia_factors=INERTIA_FACTORS, progress=progress)
     if progress is not None:
         progress("driven rollers: independent rollers against the loop bandwidth")

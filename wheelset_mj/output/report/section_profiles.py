@@ -80,7 +80,7 @@ class ProfilesSectionRecord:
 
 def compute(params: Params, progress: Callable[[str], None] | None = None) -> ProfilesSectionRecord:
     """The section's numbers for ``params`` if it has ``[profiles]``, else for
-    ``PROFILE_SET`` (about 5 s on one core)."""
+    ``PROFILE_SET``."""
     prof = params if params.profiles is not None else load_params(PROFILE_SET)
     pp = prof.profiles
     assert pp is not None
