@@ -1,9 +1,9 @@
 """Arrow columns of a recording: one record batch per chunk carries every entity's columns.
 
 The fields (types and rerun's tags) are taken from rerun's own ``Chunk.from_columns``, each
-tagged with its entity path, so that ONE ``rr.send_record_batch`` call sends a chunk's scene,
-series and patch images (one ``rr.send_columns`` call per entity instead costs a call per
-entity and chunk; ``scripts/bench_recorder.py`` measures the recorder). A row where an entity has no value holds a
+tagged with its entity path, so that ONE ``rr.send_record_batch`` call sends a chunk's scene, series
+and patch images (one ``rr.send_columns`` call per entity instead costs a call per entity and chunk;
+``scripts/bench_recorder.py`` measures the recorder). A row where an entity has no value holds a
 null (rerun reads it as "not logged at this row"). Times are durations in nanoseconds.
 """
 

@@ -37,10 +37,10 @@ critical speed by ``brentq`` on the least-damped hunting eigenvalue), through
   being the resolution of the nonlinear critical speed.
 
 The wheelsets use the report's parameter set when it is the bogie's own (``cooperrider_bogie``,
-overrides kept), else the bogie's own set. ``compute`` runs the linear part on one core and
-the 40 nonlinear runs on ``NONLINEAR_JOBS`` = 2 processes (its record keeps their wall time,
-``nonlinear_seconds``); ``render`` formats the record (its ratios and percentages are quotients of the record's
-numbers) and computes nothing else. SI units; km/h beside m/s.
+overrides kept), else the bogie's own set. ``compute`` runs the linear part on one core and the 40
+nonlinear runs on ``NONLINEAR_JOBS`` = 2 processes (its record keeps their wall time,
+``nonlinear_seconds``); ``render`` formats the record (its ratios and percentages are quotients of
+the record's numbers) and computes nothing else. SI units; km/h beside m/s.
 """
 
 from __future__ import annotations

@@ -31,10 +31,10 @@ strip; the exact solver's element centres lie within 0.3 % of a of FASTSIM's, 1.
 outermost strips, whose half-lengths it fits to the ellipse), and the centre strip's (j = ny // 2,
 y = b / ny) traction series for the figure.
 
-The exact reference here is the 20 x 20 strip grid (the analysis' default 40 x 40 costs
-about (40/20)^6 = 64 times as much: the dense solve grows as (NX NY)^3). Measured once for the reference parameters: the 20 x 20
-resultants differ from 40 x 40 by at most 1.1 % (Table 4, heavier load), which bounds how
-finely the deviations below can be read.
+The exact reference here is the 20 x 20 strip grid (the analysis' default 40 x 40 costs about
+(40/20)^6 = 64 times as much: the dense solve grows as (NX NY)^3). Measured once for the reference
+parameters: the 20 x 20 resultants differ from 40 x 40 by at most 1.1 % (Table 4, heavier load),
+which bounds how finely the deviations below can be read.
 """
 
 from __future__ import annotations
