@@ -34,11 +34,13 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+from contact_plugin import CreepModel
 from wheelset_mj.commands.common import (
     add_vehicle_arguments,
     dump_json,
     vehicle_params_from_args,
 )
+from wheelset_mj.config.scenario import VALID_KINEMATICS
 from wheelset_mj.errors import ScenarioError
 
 
@@ -53,21 +55,13 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--kinematics",
-        choices=["paper", "exact"],
+        choices=VALID_KINEMATICS,
         default="exact",
         help="contact kinematics (default: exact)",
     )
     p.add_argument(
         "--creep-model",
-        choices=[
-            "linear",
-            "fastsim",
-            "fastrip",
-            "saturated",
-            "polach",
-            "table",
-            "vermeulen-johnson",
-        ],  # fmt: skip
+        choices=[m.value for m in CreepModel],
         default="fastsim",
         help="creep law (default: fastsim)",
     )

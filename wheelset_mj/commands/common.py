@@ -8,6 +8,7 @@ import math
 from typing import Any
 
 from wheelset_mj.config.params import REFERENCE_PARAMS, Params, load_params
+from wheelset_mj.config.scenario import VALID_SUPPORTS
 
 
 def common_parent_parser() -> argparse.ArgumentParser:
@@ -29,7 +30,7 @@ def common_parent_parser() -> argparse.ArgumentParser:
     )
     parent.add_argument(
         "--support",
-        choices=["track", "rollers"],
+        choices=VALID_SUPPORTS,
         default=None,
         help="support under the wheels (default: the parameter set's support.kind)",
     )

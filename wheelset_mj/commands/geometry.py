@@ -10,6 +10,7 @@ from contact_plugin import GeometryModel, SteadyRolling, steady_rolling
 from wheelset_mj.analysis.profile_geometry import PoseContacts, pose_contacts
 from wheelset_mj.commands.common import dump_json, params_from_args
 from wheelset_mj.commands.option_bounds import check_pose
+from wheelset_mj.config.scenario import VALID_KINEMATICS
 from wheelset_mj.errors import NumericalError, ScenarioError
 
 
@@ -22,7 +23,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--kinematics",
-        choices=["paper", "exact"],
+        choices=VALID_KINEMATICS,
         default="exact",
         help="paper closed forms (eqs 7-28, 48-49, corrected: docs/ERRATA.md) or the exact search",
     )

@@ -14,6 +14,7 @@ from wheelset_mj.commands.common import (
     dump_json,
     params_from_args,
 )
+from wheelset_mj.config.scenario import VALID_KINEMATICS
 from wheelset_mj.errors import ScenarioError
 
 
@@ -39,7 +40,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument("--out", metavar="FILE.toml", default=None, help="write the scaled set here")
     p.add_argument(
         "--kinematics",
-        choices=["paper", "exact"],
+        choices=VALID_KINEMATICS,
         default="paper",
         help="kinematics of the critical-speed similarity check (default paper)",
     )

@@ -14,6 +14,7 @@ from wheelset_mj.commands.common import (
     params_from_args,
     vehicle_params_from_args,
 )
+from wheelset_mj.config.scenario import VALID_KINEMATICS
 
 VEHICLE_BAND = (0.5, 30.0)  # [Hz] hunting band of a vehicle: a car body's slow drift (0.07 Hz)
 # on its creep forces, almost undamped, would otherwise mask the hunting mode
@@ -28,7 +29,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--kinematics",
-        choices=["paper", "exact"],
+        choices=VALID_KINEMATICS,
         default="paper",
         help="contact kinematics filling the linear model (default: paper)",
     )

@@ -12,6 +12,7 @@ from wheelset_mj.commands.common import (
     dump_json,
     params_from_args,
 )
+from wheelset_mj.config.rig import DriveKind
 from wheelset_mj.config.scenario import VALID_CREEP_MODELS
 
 SLIDING_EXIT = 6  # as simulate's exit code for a sliding run
@@ -31,7 +32,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--drive",
         default=None,
-        choices=("ideal", "common_shaft", "independent"),
+        choices=[d.value for d in DriveKind],
         help="roller drive (overrides rig.drive; rollers only)",
     )
     p.add_argument(

@@ -41,13 +41,16 @@ from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
+from contact_plugin import CreepModel, GeometryModel, SupportKind
 from wheelset_mj.config.params import read_toml_file
 from wheelset_mj.config.run import RunConfig
 from wheelset_mj.errors import ScenarioError
 
-VALID_CREEP_MODELS = ("linear", "fastsim", "fastrip", "saturated", "polach", "table")
-VALID_KINEMATICS = ("exact", "paper")
-VALID_SUPPORTS = ("track", "rollers")
+# The CLI's choices, from the Enums (a new law or kinematics appears in every command at once);
+# vermeulen-johnson is the Cooperrider benchmark's linearisation law, not a simulation's.
+VALID_CREEP_MODELS = tuple(m.value for m in CreepModel if m is not CreepModel.VERMEULEN_JOHNSON)
+VALID_KINEMATICS = tuple(g.value for g in GeometryModel)
+VALID_SUPPORTS = tuple(k.value for k in SupportKind)
 MAX_DURATION = 1.0e5  # [s] about 28 h of simulated time: far beyond any hunting study
 MAX_SAMPLE_RATE = 1.0e6  # [Hz] beyond this samples are finer than any stable time step
 MAX_INITIAL_LATERAL = 0.05  # [m] |v(0)|: beyond the flange and the contact's range
