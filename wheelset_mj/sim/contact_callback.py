@@ -9,14 +9,9 @@ Hertz normal force -> creepages -> creep law -> the contact force (normal + cree
 the spin moment, in the track frame. They are ADDED to ``d.qfrc_passive`` (never overwritten:
 MuJoCo has already put the suspension springs there), with the flange spring.
 
-Two paths, held equal by the tests:
-
-- compiled (default): one numba kernel computes the wheel forces and maps each wheel's
-  force and moment at its contact point to generalized forces of the wheelset's joint chain
-  (slides x, y, z; hinges yaw about z, roll about the yawed x, spin about the rolled y;
-  all anchored at the body origin, ``wheelset_mj.models.builder``, ``wheelset_mj.dofs``);
-- reference: the plain-Python twin of the same physics, applied with ``mujoco.mj_applyFT``
-  at each contact point.
+It is the plain-Python reference of the physics (``Simulation(compiled=False)``): each wheel's
+force and moment applied with ``mujoco.mj_applyFT`` at its contact point. The compiled path of
+every simulation is the native kernel, held equal to this one by the tests.
 
 MuJoCo callbacks are process-global: ``installed(callback)`` sets it and always restores the
 previous one, on any exit.
@@ -29,7 +24,6 @@ from contextlib import contextmanager
 from typing import Any
 
 import mujoco
-import numba
 import numpy as np
 
 from contact_plugin import (
@@ -37,55 +31,9 @@ from contact_plugin import (
     ContactSetup,
     WheelOut,
     flange_force,
-    flange_force_nb,
-    wheel_forces_law_nb,
     wheel_forces_ref,
 )
 from wheelset_mj.dofs import Dof
-
-
-@numba.njit(cache=True)
-def _add_generalized_forces_nb(qpos: np.ndarray, out: np.ndarray, qfrc: np.ndarray) -> None:
-    """Add J^T (F, M) of each wheel's contact force F at its point p and moment M to ``qfrc``.
-
-    The moment about the body origin c = (u, v, w) is M + (p - c) x F; the yaw axis is z, the
-    roll axis Rz(psi) x, the spin axis Rz(psi) Rx(phi) y.
-    """
-    cx, cy, cz = qpos[0], qpos[1], qpos[2]
-    spsi, cpsi = np.sin(qpos[3]), np.cos(qpos[3])
-    sphi, cphi = np.sin(qpos[4]), np.cos(qpos[4])
-    roll_axis_x, roll_axis_y = cpsi, spsi
-    spin_axis_x, spin_axis_y, spin_axis_z = -spsi * cphi, cpsi * cphi, sphi
-    for j in range(2):
-        fx, fy, fz = out[j, WheelOut.FX], out[j, WheelOut.FX + 1], out[j, WheelOut.FX + 2]
-        rx = out[j, WheelOut.PX] - cx
-        ry = out[j, WheelOut.PX + 1] - cy
-        rz = out[j, WheelOut.PX + 2] - cz
-        mx = out[j, WheelOut.MX] + ry * fz - rz * fy
-        my = out[j, WheelOut.MX + 1] + rz * fx - rx * fz
-        mz = out[j, WheelOut.MX + 2] + rx * fy - ry * fx
-        qfrc[0] += fx
-        qfrc[1] += fy
-        qfrc[2] += fz
-        qfrc[3] += mz
-        qfrc[4] += mx * roll_axis_x + my * roll_axis_y
-        qfrc[5] += mx * spin_axis_x + my * spin_axis_y + mz * spin_axis_z
-
-
-@numba.njit(cache=True)
-def _compiled_step_nb(
-    qpos: np.ndarray,
-    qvel: np.ndarray,
-    geometry: np.ndarray,
-    contact: np.ndarray,
-    law: np.ndarray,
-    warm: np.ndarray,
-    out: np.ndarray,
-    qfrc: np.ndarray,
-) -> None:
-    wheel_forces_law_nb(qpos, qvel, geometry, contact, law, warm, out)
-    _add_generalized_forces_nb(qpos, out, qfrc)
-    qfrc[1] += flange_force_nb(qpos[1], contact)
 
 
 class ContactCallback:
@@ -93,15 +41,13 @@ class ContactCallback:
 
     ``wheel_outputs`` holds, after each call, the per-wheel record of
     ``contact_plugin.component.forces``
-    (rows: right, left wheel). ``compiled=False`` selects the plain-Python reference path.
+    (rows: right, left wheel).
     """
 
-    def __init__(self, setup: ContactSetup, compiled: bool = True) -> None:
+    def __init__(self, setup: ContactSetup) -> None:
         self.setup = setup
-        self.compiled = compiled
         self.wheel_outputs = np.zeros((2, N_WHEEL_OUTPUTS))
         self.warm = np.zeros_like(setup.warm_start)
-        self._scratch_qfrc = np.zeros(6)
         self.reset()
 
     def reset(self) -> None:
@@ -109,18 +55,6 @@ class ContactCallback:
         self.warm[:] = self.setup.warm_start
 
     def __call__(self, m: Any, d: Any) -> None:
-        if self.compiled:
-            _compiled_step_nb(
-                d.qpos,
-                d.qvel,
-                self.setup.geometry,
-                self.setup.contact,
-                self.setup.law_data,
-                self.warm,
-                self.wheel_outputs,
-                d.qfrc_passive,
-            )
-            return
         out = wheel_forces_ref(
             d.qpos, d.qvel, self.setup.geometry, self.setup.contact, self.warm, self.setup.law_data
         )
@@ -135,23 +69,9 @@ class ContactCallback:
 
     def evaluate(self, d: Any) -> None:
         """Recompute ``wheel_outputs`` at the current state without applying any force."""
-        if self.compiled:
-            self._scratch_qfrc[:] = 0.0
-            _compiled_step_nb(
-                d.qpos,
-                d.qvel,
-                self.setup.geometry,
-                self.setup.contact,
-                self.setup.law_data,
-                self.warm,
-                self.wheel_outputs,
-                self._scratch_qfrc,
-            )
-        else:
-            self.wheel_outputs[:] = wheel_forces_ref(
-                d.qpos, d.qvel, self.setup.geometry, self.setup.contact, self.warm,
-                self.setup.law_data,
-            )  # fmt: skip
+        self.wheel_outputs[:] = wheel_forces_ref(
+            d.qpos, d.qvel, self.setup.geometry, self.setup.contact, self.warm, self.setup.law_data
+        )
 
 
 @contextmanager

@@ -302,7 +302,7 @@ class Simulation:
         self.data = mujoco.MjData(self.model)
         self.n_pairs = 2 if self.fleet is None else self.fleet.n_pairs
         self._pair_contacts = [pair_contact(self.model, k) for k in range(self.n_pairs)]
-        self.callback = ContactCallback(self.setup, compiled=False)
+        self.callback = ContactCallback(self.setup)
         if compiled:
             install_native()
         self._busy = threading.Lock()  # one run or step at a time (``_one_at_a_time``)
