@@ -196,12 +196,6 @@ def profile_wheel_law_nb(
     return n
 
 
-def contact_rows(region: np.ndarray) -> np.ndarray:
-    """(count, N_CONTACT_OUTPUTS) copy of the valid contact records of one region."""
-    n = int(region[CONTACT_COUNT])
-    return np.array(region[1:]).reshape(MAX_CONTACTS, N_CONTACT_OUTPUTS)[:n].copy()
-
-
 def profile_wheel_ref(
     centre: np.ndarray,
     rot: np.ndarray,
@@ -290,7 +284,6 @@ __all__ = [
     "N_CONTACT_OUTPUTS",
     "N_GEOMETRY_OUT",
     "ContactOut",
-    "contact_rows",
     "profile_wheel_law_nb",
     "profile_wheel_nb",
     "profile_wheel_ref",
