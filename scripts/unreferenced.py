@@ -10,6 +10,7 @@ Usage: python scripts/unreferenced.py   (exit 1 if any is found)
 from __future__ import annotations
 
 import ast
+import functools
 import re
 import sys
 from pathlib import Path
@@ -41,6 +42,7 @@ def corpus() -> dict[Path, str]:
     return texts
 
 
+@functools.cache
 def _own_uses(path: Path) -> set[str]:
     """Names a module loads (``Name`` and ``Attribute`` nodes), outside ``__all__``."""
     tree = ast.parse(path.read_text(encoding="utf-8"))

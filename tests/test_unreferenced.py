@@ -5,11 +5,14 @@ from __future__ import annotations
 
 import importlib.util
 
+import pytest
+
 from tests.paths import ROOT
 
 FACE_ONLY = {"contact_plugin/component/pairs.py: pair_warm_starts"}  # user API: warm starts
 
 
+@pytest.mark.slow  # reads and parses the whole tree: ~3 s on this machine
 def test_every_public_function_is_referenced():
     spec = importlib.util.spec_from_file_location(
         "unreferenced", ROOT / "scripts" / "unreferenced.py"
