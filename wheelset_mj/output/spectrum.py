@@ -89,9 +89,8 @@ def write_spectrum_csv(spectra: Sequence[PowerSpectrum], path: str | Path) -> Pa
 
 
 def _pyplot() -> Any:
-    import matplotlib
-
-    matplotlib.use("Agg")
+    """pyplot, with the backend the caller chose (the CLI sets Agg through MPLBACKEND; a
+    library function never switches a user's backend)."""
     import matplotlib.pyplot as plt
 
     return plt
