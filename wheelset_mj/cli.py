@@ -68,8 +68,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             if signals.received() is None:
                 raise
             return _interrupted(signals.consume())  # a stop signal broke an import or a compile
-        if signals.pending():  # noted but lost on its way (a C callback ate the exception)
-            return _interrupted(signals.consume())
+        if signals.pending():  # noted but lost on its way (a C callback ate the exception),
+            signum = signals.consume()  # or reported by the command itself (code != 0)
+            if code == 0:
+                return _interrupted(signum)
     return code
 
 

@@ -42,6 +42,7 @@ from wheelset_mj.commands.common import (
 )
 from wheelset_mj.config.scenario import VALID_KINEMATICS
 from wheelset_mj.errors import ScenarioError
+from wheelset_mj.sim import signals
 
 
 def register(sub: Any, parent: argparse.ArgumentParser) -> None:
@@ -135,7 +136,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.set_defaults(handler=run)
 
 
-EXIT_INTERRUPTED = 130  # Ctrl-C: the finished runs are kept in the results file
+EXIT_INTERRUPTED = 130  # Ctrl-C (128 + the signal): the finished runs are kept in the results file
 EXIT_RUNS_FAILED = 5  # as simulate's "failed": some runs failed twice (the others are kept)
 
 
@@ -227,7 +228,7 @@ def run(args: argparse.Namespace) -> int:
                     f"{total - kept}",
                     file=sys.stderr,
                 )
-                return EXIT_INTERRUPTED
+                return 128 + (signals.consume() or EXIT_INTERRUPTED - 128)
             kept += 2 * len(speeds) - result.failed_runs
             results_list.append(result)
     failed = sum(r.failed_runs for r in results_list)
