@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -44,16 +43,9 @@ from wheelset_mj.analysis.profile_conicity import (
     conicity_klingel,
     refine_delta_r,
 )
-from wheelset_mj.config.files import data_path
 from wheelset_mj.config.params import Params
 from wheelset_mj.errors import ParameterError
 from wheelset_mj.sim.profile_contact import profile_setup_of
-
-
-def resolve_profile(name: str) -> Path:
-    """A shipped profile (``models/profiles/<name>``) or a path."""
-    shipped = data_path("profiles", name)
-    return shipped if shipped.is_file() else Path(name)
 
 
 def profile_setup(params: Params) -> ProfileContactSetup:

@@ -54,10 +54,22 @@ RATES_STEP = 2.5e-4  # [m], lateral step of the stiffness scan (continuation on 
 RATES_SEARCH = 0.012  # [m], the scan ends here (or where the manifold ends)
 
 
-def resolve_profile(name: str) -> Path:
-    """A shipped profile (``models/profiles/<name>``) or a path."""
+OVERRIDDEN = " (with overrides)"  # the suffix ``Params.with_overrides`` puts on a source
+
+
+def resolve_profile(name: str, source: str | None = None) -> Path:
+    """A shipped profile (``models/profiles/<name>``), or a path: a relative one resolves
+    against the folder of ``source``, the parameter file that names it (as an include would),
+    and, where no such file is there, against the working folder (as before)."""
     shipped = data_path("profiles", name)
-    return shipped if shipped.is_file() else Path(name)
+    if shipped.is_file():
+        return shipped
+    path = Path(name)
+    if not path.is_absolute() and source:
+        beside = Path(source.removesuffix(OVERRIDDEN)).parent / path
+        if beside.is_file():
+            return beside
+    return path
 
 
 def profile_setup_of(params: Params) -> ProfileContactSetup:
@@ -69,8 +81,8 @@ def profile_setup_of(params: Params) -> ProfileContactSetup:
             "s1002_uic60"
         )
     return setup_from_files(
-        resolve_profile(pp.wheel_profile),
-        resolve_profile(pp.rail_profile),
+        resolve_profile(pp.wheel_profile, params.source),
+        resolve_profile(pp.rail_profile, params.source),
         rolling_radius=pp.nominal_radius,
         flange_back_spacing=pp.flange_back_spacing,
         flange_back_position=pp.flange_back_position,

@@ -26,9 +26,9 @@ from pathlib import Path
 import numpy as np
 
 from contact_plugin import ProfileKind, ProfileParams, read_profile
-from wheelset_mj.analysis.profile_geometry import resolve_profile
 from wheelset_mj.atomic import write_text
 from wheelset_mj.errors import ParameterError
+from wheelset_mj.sim.profile_contact import resolve_profile
 
 __all__ = ["LENGTH_FIELDS", "scale_profiles", "scaled_profile_file"]
 
