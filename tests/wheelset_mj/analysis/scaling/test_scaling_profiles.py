@@ -16,12 +16,12 @@ from wheelset_mj.analysis.profile_geometry import (
     equivalent_conicity,
     geometry_table,
     profile_setup,
-    resolve_profile,
 )
 from wheelset_mj.analysis.scaling.profiles import LENGTH_FIELDS, NO_TRIM
 from wheelset_mj.analysis.scaling.strategies import scale_params
 from wheelset_mj.cli import main
 from wheelset_mj.config.params import Params, load_params
+from wheelset_mj.sim.profile_contact import resolve_profile
 
 PHI = 5.0
 
