@@ -7,7 +7,8 @@ infinite radius.
 The names a user needs are imported from here (``from wheelset_mj import Simulation, Result,
 load_params, load_vehicle, add_wheelset``); the table ``_FACE`` says where each one lives. They
 load lazily (PEP 562): ``import wheelset_mj`` (and ``wheelset-mj --version``) imports neither
-mujoco nor numba until a name is used.
+mujoco nor numba until a name is used, so ``wheelset-mj`` installs its signal handlers before
+numpy, numba or MuJoCo load (``wheelset_mj.sim.signals``).
 """
 
 from __future__ import annotations

@@ -19,11 +19,11 @@ import os
 import sys
 from collections.abc import Sequence
 
-from contact_plugin import ContactInputError
 from wheelset_mj.commands import COMMAND_MODULES, COMMAND_SUMMARIES
-from wheelset_mj.errors import WheelsetError
+from wheelset_mj.sim import signals
 
 EXIT_USAGE = 2
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE
 
 
 def package_version() -> str:
@@ -68,8 +68,37 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the process exit code."""
+    """Entry point; returns the process exit code. A stop signal (SIGINT, SIGTERM, SIGHUP)
+    wherever it lands ends the command with 128 + the signal and one line
+    (``wheelset_mj.sim.signals``); a run it stops reports "interrupted" in its summary."""
     os.environ.setdefault("MPLBACKEND", "Agg")  # figures are files: no GUI backend (unless set)
+    with signals.command_signals():
+        try:
+            with signals.compiles_deferred():
+                code = _command(argv)
+        except BrokenPipeError:
+            return _broken_pipe()
+        except KeyboardInterrupt as exc:
+            signum = signals.consume()
+            return _interrupted(signum if signum is not None else getattr(exc, "signum", None))
+        except Exception:
+            if signals.received() is None:
+                raise
+            return _interrupted(signals.consume())  # a stop signal broke an import or a compile
+        if signals.pending():  # noted but lost on its way (a C callback ate the exception),
+            signum = signals.consume()  # or reported by the command itself (code != 0)
+            if code == 0:
+                return _interrupted(signum)
+    return code
+
+
+def _command(argv: Sequence[str] | None) -> int:
+    """Parse ``argv`` (old option names rewritten, ``commands.common.rewrite_deprecated``) and
+    run its sub-command; an error a user can fix is one line and exit 2 (unless a stop signal
+    caused it)."""
+    from contact_plugin import ContactInputError
+    from wheelset_mj.errors import WheelsetError
+
     words = list(sys.argv[1:] if argv is None else argv)
     if any(not w.startswith("-") for w in words):  # a command: its old option names too
         from wheelset_mj.commands.common import rewrite_deprecated
@@ -80,12 +109,30 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         code: int = args.handler(args)
     except (WheelsetError, ContactInputError) as exc:
+        if signals.received() is not None:
+            raise
         print(f"wheelset-mj: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
-    except KeyboardInterrupt:
-        print("wheelset-mj: interrupted", file=sys.stderr)
-        return 130
     return code
+
+
+def _broken_pipe() -> int:
+    """stdout's reader went away (``wheelset-mj ... | head``): one line, exit 141 (128 +
+    SIGPIPE, as a shell tool killed by it); stdout points at the null device so the
+    interpreter's final flush does not fail again."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    print("wheelset-mj: error: the output's reader closed it (broken pipe)", file=sys.stderr)
+    return EXIT_BROKEN_PIPE
+
+
+def _interrupted(signum: int | None) -> int:
+    """The one line and the exit code of a command a stop signal ended (130 without one)."""
+    import signal
+
+    signum = int(signal.SIGINT) if signum is None else int(signum)
+    print(f"wheelset-mj: interrupted ({signal.Signals(signum).name})", file=sys.stderr)
+    return 128 + signum
 
 
 if __name__ == "__main__":

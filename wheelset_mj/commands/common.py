@@ -8,6 +8,7 @@ import math
 from typing import Any
 
 from wheelset_mj.config.params import REFERENCE_PARAMS, Params, load_params
+from wheelset_mj.config.scenario import VALID_SUPPORTS
 
 
 def common_parent_parser() -> argparse.ArgumentParser:
@@ -29,7 +30,7 @@ def common_parent_parser() -> argparse.ArgumentParser:
     )
     parent.add_argument(
         "--support",
-        choices=["track", "rollers"],
+        choices=VALID_SUPPORTS,
         default=None,
         help="support under the wheels (default: the parameter set's support.kind)",
     )
@@ -212,3 +213,35 @@ def rewrite_deprecated(argv: list[str]) -> list[str]:
             word = new + eq + value
         out.append(word)
     return out
+
+
+def add_force_argument(p: argparse.ArgumentParser) -> None:
+    """``--force``: overwrite existing output files (refused without it)."""
+    p.add_argument("--force", action="store_true", help="overwrite existing output files")
+
+
+def checked_output(
+    args: argparse.Namespace,
+    attr: str,
+    option: str,
+    default_name: str | None = None,
+    inputs: tuple[str, ...] = (),
+    create_folder: bool = True,
+) -> str | None:
+    """The output file of option ``attr`` (``--plot``, ``--out``) checked before computing
+    (``wheelset_mj.atomic.check_target``: a folder gets ``default_name`` inside it, an existing
+    file needs ``--force``, an input is never overwritten); stored back in ``args``."""
+    from wheelset_mj.atomic import check_target
+
+    value = getattr(args, attr, None)
+    if not value:
+        return None
+    force = bool(getattr(args, "force", False))
+    target = str(
+        check_target(
+            value, option, force, default_name=default_name, inputs=inputs,
+            create_folder=create_folder,
+        )
+    )  # fmt: skip
+    setattr(args, attr, target)
+    return target

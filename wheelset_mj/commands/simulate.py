@@ -4,10 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
-import signal
 import sys
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +12,7 @@ import numpy as np
 
 from contact_plugin import POLACH_SETS
 from wheelset_mj.analysis.signals import run_frequency
+from wheelset_mj.atomic import distinct_targets
 from wheelset_mj.commands.common import dump_json
 from wheelset_mj.commands.exit_codes import EXIT_CODES_HELP
 from wheelset_mj.config.params import load_params
@@ -27,8 +25,8 @@ from wheelset_mj.config.scenario import (
 )
 from wheelset_mj.config.units import parse_speed
 from wheelset_mj.errors import ScenarioError
+from wheelset_mj.sim import signals
 from wheelset_mj.sim.result import RunStatus
-from wheelset_mj.sim.signals import handling, signals_named
 
 EXIT_CODES = {
     RunStatus.COMPLETED: 0,
@@ -338,6 +336,28 @@ def vehicle_summary(metadata: dict[str, Any]) -> dict[str, float]:
     }
 
 
+def _check_axle_torque(torque: float, params: Any, creep_model: Any) -> None:
+    """A torque beyond the adhesion limit 2 mu N r0 (both wheels, static load) with the linear
+    law, which has no friction limit (its creep force would carry any torque), is refused:
+    the run would neither slide nor say so. A saturating law slides (status "sliding")."""
+    if not math.isfinite(torque):
+        raise ScenarioError(f"--axle-torque must be a finite torque [N m], got {torque!r}")
+    law = getattr(creep_model, "value", creep_model)
+    limit = (
+        2.0
+        * params.material.friction_coefficient
+        * params.normal_load_per_wheel
+        * params.wheelset.rolling_radius
+    )
+    if law == "linear" and abs(torque) > limit:
+        raise ScenarioError(
+            f"--axle-torque {torque:g} N m is beyond the adhesion limit 2 mu N r0 = "
+            f"{limit:.4g} N m, and the linear creep law has no friction limit (it would carry "
+            "it without sliding); use a saturating law (--creep-model saturated, fastsim, "
+            f"polach, ...) to see the wheels slide, or a torque within {limit:.4g} N m"
+        )
+
+
 def _set_axle_torque(sim: Any, torque: float) -> None:
     """The axle motor's torque [N m] (``models.rig.AXLE_MOTOR``), held for the whole run."""
     import mujoco
@@ -395,19 +415,6 @@ def check_output_path(path: Path, option: str, force: bool) -> Path:
     return path
 
 
-@contextmanager
-def _signals_interrupt() -> Iterator[None]:
-    """SIGTERM and SIGHUP raise KeyboardInterrupt outside the run (while the viewer is served,
-    or before the run), like SIGINT, so every file and the viewer are closed on the way out;
-    during the run ``Simulation.run`` handles all three itself."""
-
-    def handler(signum: int, _frame: object) -> None:
-        raise KeyboardInterrupt(signal.Signals(signum).name)
-
-    with handling(signals_named("SIGTERM", "SIGHUP"), handler):
-        yield
-
-
 def run(args: argparse.Namespace) -> int:
     """Run the scenario, write the requested outputs as it goes, print the summary; the exit
     code says how the run ended (``EXIT_CODES_HELP``)."""
@@ -419,8 +426,7 @@ def run(args: argparse.Namespace) -> int:
             args.vehicle = scenario_vehicle
     if is_general_vehicle(args):
         _refuse_for_vehicles(args)
-    with _signals_interrupt():
-        return _run(args)
+    return _run(args)
 
 
 def _refuse_for_vehicles(args: argparse.Namespace) -> None:
@@ -448,6 +454,7 @@ def _run(args: argparse.Namespace) -> int:
     if args.stream and not scenario.outputs:
         raise ScenarioError("--stream keeps only the last samples: add --csv RUN.csv or --out")
     options = {"rrd": "--out", "csv": "--csv"}
+    distinct_targets({options[kind]: path for kind, path in scenario.outputs.items()})
     targets = {
         kind: check_output_path(Path(path), options[kind], args.force)
         for kind, path in scenario.outputs.items()
@@ -464,6 +471,8 @@ def _run(args: argparse.Namespace) -> int:
         params = params.with_overrides(overrides)
     if scenario.support is not None:
         params = params.with_support(scenario.support)
+    if args.axle_torque is not None:
+        _check_axle_torque(args.axle_torque, params, scenario.creep_model)
     motion = _curve_motion(params, scenario, vehicle is not None)
     sim = Simulation(
         params,
@@ -533,7 +542,7 @@ def _run(args: argparse.Namespace) -> int:
                 )
                 recorder.wait_for_viewer()
             except KeyboardInterrupt:
-                pass
+                signals.consume()  # it ended the serving, as asked
     finally:
         if csv_stream is not None:
             csv_stream.close()

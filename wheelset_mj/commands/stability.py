@@ -6,12 +6,15 @@ import argparse
 from typing import Any
 
 from wheelset_mj.commands.common import (
+    add_force_argument,
     add_vehicle_arguments,
+    checked_output,
     dump_json,
     is_general_vehicle,
     params_from_args,
     vehicle_params_from_args,
 )
+from wheelset_mj.config.scenario import VALID_KINEMATICS
 
 VEHICLE_BAND = (0.5, 30.0)  # [Hz] hunting band of a vehicle: a car body's slow drift (0.07 Hz)
 # on its creep forces, almost undamped, would otherwise mask the hunting mode
@@ -26,7 +29,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--kinematics",
-        choices=["paper", "exact", "knife-edge"],
+        choices=VALID_KINEMATICS,
         default="exact",
         help="contact kinematics filling the linear model: exact (the default, as in every "
         "command), the paper's closed forms (on rollers they overstate the longitudinal "
@@ -87,6 +90,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     from wheelset_mj.commands import stability_resume  # --out/--resume: the resumable sweep
 
     stability_resume.add_arguments(p)
+    add_force_argument(p)
     p.set_defaults(handler=run)
 
 
@@ -176,6 +180,7 @@ def _run_profiles(args: argparse.Namespace, params: Any, speeds: Any) -> int:
 
 def run(args: argparse.Namespace) -> int:
     """Run the analysis; print a summary line or the JSON payload."""
+    checked_output(args, "plot", "--plot", default_name="stability.png")
     from wheelset_mj.analysis.stability.sweep import ContactFrame
     from wheelset_mj.commands import stability_resume
     from wheelset_mj.config.units import format_speed, parse_speed_range

@@ -6,7 +6,13 @@ import argparse
 import sys
 from typing import Any
 
-from wheelset_mj.commands.common import dump_json, params_from_args
+from wheelset_mj.commands.common import (
+    add_force_argument,
+    checked_output,
+    dump_json,
+    params_from_args,
+)
+from wheelset_mj.config.rig import DriveKind
 from wheelset_mj.config.scenario import VALID_CREEP_MODELS
 
 SLIDING_EXIT = 6  # as simulate's exit code for a sliding run
@@ -26,10 +32,16 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--drive",
         default=None,
-        choices=("ideal", "common_shaft", "independent"),
+        choices=[d.value for d in DriveKind],
         help="roller drive (overrides rig.drive; rollers only)",
     )
-    p.add_argument("--creep-model", default="linear", choices=VALID_CREEP_MODELS)
+    p.add_argument(
+        "--creep-model",
+        default="saturated",
+        choices=VALID_CREEP_MODELS,
+        help="creep law (default saturated: it saturates at mu N; the linear law has no "
+        "friction limit, so its curve stops as sliding where it would ask more than mu N)",
+    )
     p.add_argument(
         "--creepages",
         required=True,
@@ -40,11 +52,13 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument("--settle", type=float, default=None, help="seconds per step (default: auto)")
     p.add_argument("--plot", metavar="FILE.png", default=None, help="write the curve figure")
     p.add_argument("--json", action="store_true", help="print the curve as JSON")
+    add_force_argument(p)
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Measure the curve; print a summary or the JSON payload."""
+    checked_output(args, "plot", "--plot", default_name="traction.png")
     from wheelset_mj.analysis.traction import parse_creepages, traction_curve
     from wheelset_mj.errors import ScenarioError
 
@@ -67,7 +81,8 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"traction on {curve.support} ({curve.drive}, {curve.creep_model}): "
             f"{len(curve.targets)} steps, adhesion limit {curve.adhesion_limit.max():.4g} N "
-            f"(mu N = {curve.mu_n:.4g} N), status {curve.status}",
+            f"(mu N = {curve.mu_n:.4g} N), status {curve.status}"
+            + (f": {curve.message}" if curve.status == "sliding" else ""),
             file=sys.stdout,
         )
     return SLIDING_EXIT if curve.status == "sliding" else 0

@@ -8,6 +8,8 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING
 
+from wheelset_mj.atomic import save_figure
+
 if TYPE_CHECKING:
     from wheelset_mj.output.report.section_bogie import BogieSectionRecord
 
@@ -90,5 +92,5 @@ def plot_bogie_section(record: BogieSectionRecord, path: str) -> None:
         cx.set_title("benchmark bifurcation (knife edge, track)")
         cx.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
