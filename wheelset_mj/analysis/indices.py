@@ -330,7 +330,7 @@ def flange_angle_of(params: Params) -> float | None:
     if params.profiles is None:
         return None
     from contact_plugin import read_profile
-    from wheelset_mj.analysis.profile_geometry import resolve_profile
+    from wheelset_mj.sim.profile_contact import resolve_profile
 
     wheel = read_profile(resolve_profile(params.profiles.wheel_profile))
     slope = -np.diff(wheel.z) / np.diff(wheel.y)  # d(radius)/d(-y): up the flange face
