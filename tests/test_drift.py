@@ -12,11 +12,13 @@ from pathlib import Path
 
 from tests.paths import ROOT
 
-DOTTED = re.compile(r"(?<![\w.])((?:wheelset_mj|contact_plugin)(?:\.[A-Za-z_]\w*)+)")
+# a name followed by "/" is an identifier, not a module (a JSON schema's "wheelset_mj.simulate/1")
+DOTTED = re.compile(r"(?<![\w.])((?:wheelset_mj|contact_plugin)(?:\.[A-Za-z_]\w*)+)(?!\w*/)")
 PATH = re.compile(
     r"(?<![\w/.])((?:models|scripts|docs|scenarios|wheelset_mj|contact_plugin)/[\w./-]*\w)(?![\w*<{])"
 )  # not examples/: the tests also name files of other projects' examples folders
-ALIASES = {"wheelset_mj.data"}  # the installed name of models/ (pyproject's package-dir)
+# the installed names of models/ and scenarios/ (pyproject's package-dir)
+ALIASES = {"wheelset_mj.data", "wheelset_mj.scenarios"}
 HISTORY = {"CHANGELOG.md"}
 
 

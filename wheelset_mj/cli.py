@@ -74,8 +74,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     os.environ.setdefault("MPLBACKEND", "Agg")  # figures are files: no GUI backend (unless set)
     with signals.command_signals():
         try:
-            with signals.compiles_deferred():
-                code = _command(argv)
+            code = _command(argv)
         except BrokenPipeError:
             return _broken_pipe()
         except KeyboardInterrupt as exc:
@@ -105,9 +104,10 @@ def _command(argv: Sequence[str] | None) -> int:
 
         words = rewrite_deprecated(words)
     parser = build_parser(words)
-    args = parser.parse_args(words)
+    args = parser.parse_args(words)  # --help and --version exit here, before numba is imported
     try:
-        code: int = args.handler(args)
+        with signals.compiles_deferred():
+            code: int = args.handler(args)
     except (WheelsetError, ContactInputError) as exc:
         if signals.received() is not None:
             raise

@@ -30,7 +30,7 @@ def test_every_face_name_resolves_to_its_module_object():
     assert wheelset_mj.add_wheelset is embed_add
     assert wheelset_mj.load_vehicle is load_vehicle
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
-        _ = wheelset_mj.nothing  # type: ignore[attr-defined]
+        getattr(wheelset_mj, "nothing")  # noqa: B009 (a name the face does not have)
 
 
 def test_import_wheelset_mj_loads_neither_mujoco_nor_numba():

@@ -850,8 +850,8 @@ def render(rec: BogieSectionRecord, figure_names: dict[str, str]) -> str:
         _limit_table(rec.limits),
         "Benchmark (Cooperrider's bogie as in Kaas-Petersen, Hassard's published Hopf point "
         f"for the medium axle distance; track, knife-edge kinematics, `{rec.creep_model}`): "
-        f"{status}. The parameter set is a reconstruction (`models/params/cooperrider_bogie."
-        "toml`, docs/ERRATA.md section 4).",
+        f"{status}. The parameter set is a reconstruction "
+        "(`models/params/cooperrider_bogie.toml`, docs/ERRATA.md section 4).",
     ]
     if rec.benchmark is not None:
         parts += _benchmark_text(rec.benchmark, rec)
