@@ -36,6 +36,15 @@ from contact_plugin.geometry.support_motion import (
 RNG = np.random.default_rng(7)
 
 
+@pytest.fixture(autouse=True)
+def _restore_passive():
+    """The process-global passive callback as it was (a Simulation installs the kernel; the
+    face's tests, possibly next on this worker, start without one)."""
+    previous = mujoco.get_mjcb_passive()
+    yield
+    mujoco.set_mjcb_passive(previous)
+
+
 def _random_table(n: int = 40) -> np.ndarray:
     return pack_motion(
         -1.0, 0.25, RNG.normal(0, 2e-3, n), RNG.normal(0, 1e-3, n), RNG.normal(0, 2e-3, n),
