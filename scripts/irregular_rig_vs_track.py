@@ -1,7 +1,8 @@
 """Study (not a test): one wheelset over an irregular track and on roller rigs playing it back.
 
 The reference dicone wheelset runs ``--duration`` s at ``--speed`` over a German low-level track
-(seed ``--seed``; its gauge channel left out, since a rigid roller pair cannot play it back), on
+(seed ``--seed``, wavelengths 3-70 m; its gauge channel left out, since a rigid roller pair
+cannot play it back), on
 track and on ideal rollers of each radius in ``--radii`` whose pairs play the same track back
 at x = V t (``wheelset_mj.track.support``). Per support it prints the rms of the lateral
 displacement over 0.5-20 Hz (Welch PSD of the last ``duration - 2`` s) and its ratio to the
@@ -47,7 +48,7 @@ def main() -> None:
     ap.add_argument("--radii", type=float, nargs="*", default=[0.45, 0.6, 0.9, 3.0, 10.0])
     args = ap.parse_args()
     length = args.speed * args.duration + 100.0
-    track = synthesize(spectrum_by_name("german:low"), length, 0.25, args.seed)
+    track = synthesize(spectrum_by_name("german:low"), length, 0.25, args.seed, band=(3.0, 70.0))
     track = dataclasses.replace(track, gauge=np.zeros_like(track.gauge))
     base = reference_params()
     runs = {"track": base.with_support("track")}
