@@ -19,6 +19,17 @@ import contact_plugin as cp
 ROOT = Path(__file__).resolve().parents[2]
 
 
+@pytest.fixture(autouse=True)
+def _no_passive_callback():
+    """Each test starts with no process-global passive callback (a test before it on this
+    xdist worker may have left the kernel installed: a Simulation installs it for good) and
+    gets the previous one back after."""
+    previous = mujoco.get_mjcb_passive()
+    mujoco.set_mjcb_passive(None)
+    yield
+    mujoco.set_mjcb_passive(previous)
+
+
 def _example():  # type: ignore[no-untyped-def]
     spec = importlib.util.spec_from_file_location(
         "wheel_on_roller", ROOT / "examples" / "wheel_on_roller.py"
