@@ -101,7 +101,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         "--axle-torque",
         type=float,
         metavar="NM",
-        help="torque on the wheelset's axle about +y [N m] (> 0 traction, < 0 braking)",
+        help="torque on every wheelset's axle about +y [N m] (> 0 traction, < 0 braking)",
     )
     from wheelset_mj.commands.common import add_vehicle_arguments
 
@@ -243,15 +243,12 @@ def vehicle_summary(metadata: dict[str, Any]) -> dict[str, float]:
 
 
 def _set_axle_torque(sim: Any, torque: float) -> None:
-    """The axle motor's torque [N m] (``models.rig.AXLE_MOTOR``), held for the whole run."""
-    import mujoco
-
-    from wheelset_mj.models.rig import AXLE_MOTOR
-
+    """Every axle motor's torque [N m] (``Simulation.axle_motors``: one per wheelset), held
+    for the whole run."""
     if not math.isfinite(torque):
         raise ScenarioError(f"--axle-torque must be a finite torque [N m], got {torque!r}")
-    index = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_ACTUATOR, AXLE_MOTOR)
-    sim.data.ctrl[index] = float(torque)
+    for index in sim.axle_motors:
+        sim.data.ctrl[index] = float(torque)
 
 
 def roller_summary(metadata: dict[str, Any]) -> dict[str, float]:
@@ -326,16 +323,11 @@ def run(args: argparse.Namespace) -> int:
 
 def _refuse_for_vehicles(args: argparse.Namespace) -> None:
     """Options a vehicle of several bodies does not take yet, refused in one line."""
-    for flag, given in (
-        ("--vehicle-mass-per-axle", args.vehicle_mass_per_axle is not None),
-        ("--axle-torque", args.axle_torque is not None),
-        ("--serve", args.serve),
-    ):
-        if given:
-            raise ScenarioError(
-                f"{flag} is not available for --vehicle {args.vehicle} yet; remove it (it "
-                "works for the single wheelset, --vehicle wheelset)"
-            )
+    if args.serve:
+        raise ScenarioError(
+            f"--serve is not available for --vehicle {args.vehicle} yet; remove it (it "
+            "works for the single wheelset, --vehicle wheelset)"
+        )
 
 
 def _run(args: argparse.Namespace) -> int:

@@ -24,7 +24,7 @@ previous one, on any exit.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
@@ -155,7 +155,7 @@ class ContactCallback:
 
 
 @contextmanager
-def installed(callback: ContactCallback) -> Iterator[ContactCallback]:
+def installed(callback: Callable[[Any, Any], None]) -> Iterator[Callable[[Any, Any], None]]:
     """Install ``callback`` as MuJoCo's passive callback; always restore the previous one."""
     previous = mujoco.get_mjcb_passive()
     mujoco.set_mjcb_passive(callback)

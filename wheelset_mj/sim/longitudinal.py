@@ -7,7 +7,9 @@ track speed obeys Newton's law for the vehicle share carried by this axle,
     M dV/dt = F_x,    F_x = sum over the wheels of the contact force on the wheel along x   (1)
 
 (track frame, x forward: ``WheelOut.FX``, the creep and normal forces' x component; a braking
-wheel has F_x < 0). M is the whole translating mass per axle, the wheelset's own included.
+wheel has F_x < 0). M is the whole translating mass per axle, the wheelset's own included. A
+vehicle of several wheelsets (``Simulation(vehicle=...)``) obeys (1) as a whole: its mass is
+M x (number of wheelsets) and F_x sums every wheel of every wheelset.
 
 Integration, every MuJoCo step (``advance``): MuJoCo's step k applies the contact force F_k
 evaluated at the state at its start (``implicitfast``: one passive-force evaluation per step),
@@ -101,13 +103,15 @@ class VehicleDynamics:
         write_speed: Callable[[float], None],
     ) -> None:
         """``n`` MuJoCo steps, each followed by eq (2) with the force its callback applied
-        (``records()``: the (2, N_WHEEL_OUTPUTS) contact records of that step) and the new V
-        written with ``write_speed``."""
+        (``records()``: the (pairs, N_WHEEL_OUTPUTS) contact records of that step, every
+        wheel of the vehicle) and the new V written with ``write_speed``."""
         scale = self.dt / self.mass
         for _ in range(n):
             mujoco.mj_step(model, data)
             rec = records()
-            force = float(rec[0, WheelOut.FX] + rec[1, WheelOut.FX])
+            force = float(rec[0, WheelOut.FX])
+            for k in range(1, rec.shape[0]):  # the order of the two-wheel sum: wheel by wheel
+                force += float(rec[k, WheelOut.FX])
             self.impulse += force * self.dt
             self.speed += force * scale
             write_speed(self.speed)

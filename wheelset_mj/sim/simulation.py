@@ -69,6 +69,7 @@ from contact_plugin import (
     install_native,
     pair_contact,
     pair_records,
+    reference_passive,
     user_law,
     wheelset_pairs,
     with_law,
@@ -84,7 +85,7 @@ from wheelset_mj.models.builder import (
     build_spec,
     roller_quaternion,
 )
-from wheelset_mj.models.rig import DrivenRig, build_scene, is_driven
+from wheelset_mj.models.rig import AXLE_MOTOR, DrivenRig, build_scene, is_driven
 from wheelset_mj.sim.contact_callback import ContactCallback, installed
 from wheelset_mj.sim.limits import (
     check_state,
@@ -171,14 +172,17 @@ class Simulation:
     time step [s], default a safe fraction of the stable limit, refused above that limit;
     ``flange``: flange contact on or off; ``fastsim_grid``: FASTSIM's and FaStrip's elements (x, y);
     ``compiled=False``: the plain-Python reference callback instead of the native component
-    (``contact_plugin.component.native``); ``frame_speed`` [m/s]: speed of the
+    (``contact_plugin.component.native``; for a vehicle of several bodies contact_plugin's
+    independent reference of the kernel, ``reference_passive``); ``axle_motor``: a motor on
+    every wheelset's axle (``axle_motors``: their actuator ids); ``frame_speed`` [m/s]: speed of the
     simulation frame relative to the track frame, for the Galilean check only (with it, the
     rails stand still and the wheelset starts at +frame_speed; use without suspension);
     ``profiles``: real profiles to run instead of the set's ``[profiles]`` (for example the
     dicone written as profiles, ``contact_plugin.geometry.profiles.dicone``); with either, the
     wheelset's pairs are profile pairs (``wheelset_mj.sim.profile_contact``, no flange spring).
     ``vehicle_mass`` [kg] per axle (track only): the speed follows the vehicle's longitudinal
-    dynamics ``M dV/dt = sum F_x`` every step (``wheelset_mj.sim.longitudinal``); None (the
+    dynamics ``M dV/dt = sum F_x`` every step (``wheelset_mj.sim.longitudinal``; a vehicle of
+    several wheelsets: M = vehicle_mass x wheelsets, F_x over all its wheels); None (the
     default): V prescribed.
     ``vehicle``: a vehicle (``wheelset_mj.vehicles.data.VehicleData``, a shipped name
     "wheelset", "bogie", "car", a vehicle file, or a user's own MuJoCo model naming its
@@ -224,9 +228,10 @@ class Simulation:
         self.params = params
         self.speed = float(speed)
         self.vehicle_data = _vehicle(vehicle)  # None: the single wheelset's scene
-        if self.vehicle_data is not None:
-            _check_vehicle_options(
-                params, profiles, compiled, frame_speed, axle_motor, vehicle_mass, creep_law
+        if self.vehicle_data is not None and frame_speed != 0.0:
+            raise ScenarioError(
+                "a vehicle of several bodies does not run frame_speed (the Galilean check) "
+                "yet; run the single wheelset for it (vehicle 'wheelset')"
             )
         mass = check_vehicle_mass(vehicle_mass, params)  # longitudinal dynamics, or None
         self.creep_model = parse_choice(CreepModel, creep_model, "creep_model", ScenarioError)
@@ -235,7 +240,7 @@ class Simulation:
         # real profiles ([profiles]): profile pairs, no flange spring (sim.profile_contact)
         self.profile: ProfileContact | None = None
         with_profiles = params.profiles is not None or profiles is not None
-        if with_profiles:
+        if with_profiles and self.vehicle_data is None:
             _check_profile_options(compiled)
             flange = False
         self.integrator = parse_choice(Integrator, integrator, "integrator", ScenarioError)
@@ -269,7 +274,9 @@ class Simulation:
             self.profile = dataclasses.replace(pc, contact_setup=self.setup)
         self.frame_speed = float(frame_speed)
         self.compiled = compiled
-        self.vehicle = None if mass is None else VehicleDynamics(mass, self.speed, self.dt)
+        self.vehicle: VehicleDynamics | None = None
+        if mass is not None:  # M per axle [kg]; a vehicle's total below, with its wheelsets
+            self.vehicle = VehicleDynamics(mass, self.speed, self.dt)
         install_warning_handler()  # MuJoCo's warnings: no MUJOCO_LOG.TXT (limits.py)
         # A driven [rig] or an axle motor: wheelset_mj.models.rig (rollers on hinges, motor
         # actuator "axle_motor", ctrl = axle torque [N m]); otherwise today's scene unchanged.
@@ -277,10 +284,13 @@ class Simulation:
         self._check_sliding = axle_motor or is_driven(params)  # sim.sliding: status "sliding"
         self.fleet: VehicleRun | None = None  # a vehicle of several bodies
         if self.vehicle_data is not None:
-            self.fleet = self._build_vehicle(self.vehicle_data, check_rollers, profiles)
+            self.fleet = self._build_vehicle(self.vehicle_data, check_rollers, profiles, axle_motor)
             self.step_limit = self._step_limit_at(self.speed)  # the whole model's
             self.dt = self.step_limit.default if dt is None else self.step_limit.check(float(dt))
             self.fleet.built.model.opt.timestep = self.dt
+            if mass is not None:  # the whole translating mass: M per axle x axles (eq 1)
+                n_axles = len(self.fleet.built.wheelsets)
+                self.vehicle = VehicleDynamics(mass * n_axles, self.speed, self.dt)
             rig_layout = self.fleet.built.rig
             if rig_layout is not None:
                 self.rig = DrivenRig(self.fleet.built.model, rig_layout, self.fleet.n_pairs)
@@ -320,6 +330,7 @@ class Simulation:
         vehicle: VehicleData | UserModel,
         check_rollers: bool,
         profiles: ProfileContactSetup | None,
+        axle_motor: bool,
     ) -> VehicleRun:
         """Compile ``vehicle`` with this simulation's contact settings on every wheelset (its
         dicone pairs, or its profile pairs with its own static sink)."""
@@ -348,11 +359,14 @@ class Simulation:
 
         try:
             if isinstance(vehicle, UserModel):
-                built = build_user_model(vehicle, self.params, self.dt, setup_for, check_rollers)
+                built = build_user_model(
+                    vehicle, self.params, self.dt, setup_for, check_rollers, axle_motor
+                )
             else:
                 built = build_vehicle(
-                    vehicle, self.params, self.dt, setup_for, self.speed, check_rollers
-                )
+                    vehicle, self.params, self.dt, setup_for, self.speed, check_rollers,
+                    axle_motor,
+                )  # fmt: skip
         except ContactInputError as exc:
             raise ScenarioError(str(exc)) from None
         by_name = {w.name: contacts[id(w.params)] for w in built.wheelsets if contacts}
@@ -373,6 +387,16 @@ class Simulation:
     def series_layout(self) -> VehicleLayout | None:
         """The column names of a vehicle's series (None: the single wheelset's columns)."""
         return None if self.fleet is None else self.fleet.layout
+
+    @property
+    def axle_motors(self) -> tuple[int, ...]:
+        """The actuator id of each wheelset's axle motor (``Simulation(axle_motor=True)``;
+        ``data.ctrl[id]`` = its torque [N m] about +y, positive driving forward), front first;
+        empty without motors."""
+        if self.fleet is not None:
+            return self.fleet.built.axle_motors
+        motor = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_ACTUATOR, AXLE_MOTOR)
+        return () if motor < 0 else (motor,)
 
     @property
     def vehicle_name(self) -> str:
@@ -419,6 +443,8 @@ class Simulation:
             self.fleet.reset(d, self.speed, initial_lateral, initial_yaw)
             if self.rig is not None:
                 self.rig.reset(d, self.params, self.speed)
+            if self.vehicle is not None:
+                self.vehicle.reset(self.speed)
             with self._contact_active():
                 self._evaluate()
             return
@@ -684,19 +710,22 @@ class Simulation:
 
     @contextmanager
     def _contact_active(self) -> Iterator[None]:
-        """The native component (already installed), or the reference Python callback."""
+        """The native component (already installed), or the reference Python callback: the
+        single wheelset's own (``sim.contact_callback``), or for a vehicle of several bodies
+        contact_plugin's independent reference of the kernel (``reference_passive``: every
+        pair through MuJoCo's own kinematics and ``mj_applyFT``)."""
         if self.compiled:
             install_native()
             yield
             return
-        with installed(self.callback):
+        with installed(self.callback if self.fleet is None else reference_passive):
             yield
 
     def _evaluate(self) -> None:
         """Bring the derived quantities and the contact records to the current state (after
         ``mj_step`` they describe the state before its last substep); applies no force. Call it
         with the contact active (``_contact_active``)."""
-        if self.compiled:
+        if self.compiled or self.fleet is not None:
             mujoco.mj_fwdPosition(self.model, self.data)
             mujoco.mj_fwdVelocity(self.model, self.data)
         else:
@@ -706,7 +735,7 @@ class Simulation:
     def wheel_records(self) -> np.ndarray:
         """(2, N_WHEEL_OUTPUTS) contact records (right, left; ``forces.WheelOut`` columns) at
         the current state."""
-        if self.compiled:
+        if self.compiled or self.fleet is not None:
             return pair_records(self.data, self.n_pairs)
         return self.callback.wheel_outputs
 
@@ -855,30 +884,6 @@ def _vehicle(vehicle: VehicleData | UserModel | str | None) -> VehicleData | Use
         return vehicle
     data = vehicle if isinstance(vehicle, VehicleData) else load_vehicle(vehicle)
     return None if data.is_single_wheelset else data
-
-
-def _check_vehicle_options(
-    params: Params,
-    profiles: ProfileContactSetup | None,
-    compiled: bool,
-    frame_speed: float,
-    axle_motor: bool,
-    vehicle_mass: float | None,
-    creep_law: object | None,
-) -> None:
-    """What a vehicle of several bodies does not run yet, refused in one line each."""
-    refused = [
-        (not compiled, "compiled=False (the reference callback); use the native component"),
-        (frame_speed != 0.0, "frame_speed (the Galilean check)"),
-        (axle_motor, "an axle motor"),
-        (vehicle_mass is not None, "vehicle_mass (longitudinal dynamics)"),
-    ]  # fmt: skip
-    for bad, what in refused:
-        if bad:
-            raise ScenarioError(
-                f"a vehicle of several bodies does not run {what} yet; run the single "
-                "wheelset for it (vehicle 'wheelset')"
-            )
 
 
 def _creep_table() -> Any:

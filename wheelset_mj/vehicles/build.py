@@ -47,6 +47,7 @@ from wheelset_mj.errors import ParameterError
 from wheelset_mj.models.builder import WHEELSET_BODY
 from wheelset_mj.models.embed import add_wheelset
 from wheelset_mj.models.rig import (
+    AXLE_MOTOR,
     RigLayout,
     add_roller_pair,
     is_driven,
@@ -68,7 +69,9 @@ __all__ = [
     "BuiltVehicle",
     "BuiltWheelset",
     "ROLLER_MOCAP_PREFIX",
+    "add_axle_motors",
     "add_roller_mocap",
+    "axle_motor_ids",
     "build_vehicle",
     "check_roller_pairs",
     "roller_mocaps",
@@ -107,6 +110,7 @@ class BuiltVehicle:
     roller_mocaps: tuple[int, ...]  # mocap index of each wheelset's drawn roller pair (rig)
     roller_radius: float  # r_r [m] (inf on track)
     rig: RigLayout | None = None  # the driven rollers' hinges ([rig] drive), None otherwise
+    axle_motors: tuple[int, ...] = ()  # actuator id of each wheelset's axle motor (or none)
 
     @property
     def n_pairs(self) -> int:
@@ -296,6 +300,26 @@ def add_roller_mocap(spec: mujoco.MjSpec, name: str, origin: np.ndarray, params:
         )
 
 
+def add_axle_motors(spec: mujoco.MjSpec, wheelsets: Sequence[str], spins: Sequence[str]) -> None:
+    """A motor actuator ``<wheelset>/axle_motor`` on each wheelset's spin hinge ``spins[k]``
+    (``ctrl`` = axle torque [N m] about +y: positive drives forward, negative brakes;
+    unlimited), as the single wheelset's ``models.rig.add_axle_motor``."""
+    for name, spin in zip(wheelsets, spins, strict=True):
+        act = spec.add_actuator(
+            name=f"{name}/{AXLE_MOTOR}", target=spin, trntype=mujoco.mjtTrn.mjTRN_JOINT
+        )
+        act.set_to_motor()
+        act.ctrllimited = False
+
+
+def axle_motor_ids(model: mujoco.MjModel, wheelsets: Sequence[str]) -> tuple[int, ...]:
+    """The actuator id of each wheelset's axle motor (``add_axle_motors``)."""
+    return tuple(
+        mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{name}/{AXLE_MOTOR}")
+        for name in wheelsets
+    )
+
+
 def build_vehicle(
     vehicle: VehicleData,
     params: Params,
@@ -303,6 +327,7 @@ def build_vehicle(
     setup_for: Callable[[Params], tuple[ContactSetup, np.ndarray | None]],
     speed: float,
     check_rollers: bool = True,
+    axle_motor: bool = False,
 ) -> BuiltVehicle:
     """Compile ``vehicle`` on ``params.support`` with its contact pairs declared.
 
@@ -310,7 +335,8 @@ def build_vehicle(
     flange and law data; ``forces.build_contact_setup``) and its packed profile table (None:
     the dicone's analytic pairs; a table: profile pairs); ``speed`` V [m/s] is only written
     into the pairs' nominal settings. ``check_rollers=False`` lets ideal roller pairs overlap
-    (only for the mathematical limit r_r -> infinity at a fixed wheelbase)."""
+    (only for the mathematical limit r_r -> infinity at a fixed wheelbase); ``axle_motor``:
+    a motor on every wheelset's axle (``add_axle_motors``)."""
     per_ws = wheelset_params(vehicle, params)
     spec = mujoco.MjSpec()
     spec.option.timestep = timestep
@@ -331,6 +357,16 @@ def build_vehicle(
         )  # fmt: skip
         pairs += attached
         origins[ws.name] = np.array(attached[0].origin)
+    names_ws = [w.name for w in vehicle.wheelsets]
+    if axle_motor:
+        for ws in vehicle.wheelsets:
+            if "spin" not in ws.joints:
+                raise ParameterError(
+                    f"{vehicle.source}: [[wheelset]] '{ws.name}' has no spin joint: an axle "
+                    "motor turns the axle on it (add 'spin' to its joints, or run without "
+                    "the motor)"
+                )
+        add_axle_motors(spec, names_ws, [f"{n}/spin" for n in names_ws])
     rollers = params.support.kind is SupportKind.ROLLERS
     driven = is_driven(params)
     hinges: list[str] = []
@@ -432,4 +468,5 @@ def build_vehicle(
         roller_mocaps=mocaps,
         roller_radius=params.support.roller_radius if rollers else math.inf,
         rig=layout,
+        axle_motors=axle_motor_ids(model, names_ws) if axle_motor else (),
     )

@@ -34,7 +34,9 @@ from wheelset_mj.vehicles.build import (
     ROLLER_MOCAP_PREFIX,
     BuiltVehicle,
     BuiltWheelset,
+    add_axle_motors,
     add_roller_mocap,
+    axle_motor_ids,
     check_roller_pairs,
     roller_mocaps,
 )
@@ -119,9 +121,11 @@ def build_user_model(
     timestep: float,
     setup_for: Callable[[Params], tuple[ContactSetup, np.ndarray | None]],
     check_rollers: bool = True,
+    axle_motor: bool = False,
 ) -> BuiltVehicle:
-    """The ``BuiltVehicle`` of ``user`` (module docstring), with ``setup_for`` as in
-    ``wheelset_mj.vehicles.build.build_vehicle``."""
+    """The ``BuiltVehicle`` of ``user`` (module docstring), with ``setup_for`` and
+    ``axle_motor`` as in ``wheelset_mj.vehicles.build.build_vehicle`` (the motor on each
+    wheelset's spin hinge, which must then be named)."""
     spec = user.spec.copy()
     spec.option.timestep = timestep
     probe = spec.compile()
@@ -144,6 +148,8 @@ def build_user_model(
             check_roller_pairs(vehicle, origins, params.support.roller_radius)
         for name in user.wheelsets:
             add_roller_mocap(spec, name, origins[name], params)
+    if axle_motor:
+        add_axle_motors(spec, user.wheelsets, _spin_joints(probe, data, user.wheelsets))
     model = declare_pairs(spec, pairs)
     data = mujoco.MjData(model)
     mujoco.mj_kinematics(model, data)
@@ -184,4 +190,23 @@ def build_user_model(
         body_ids=tuple(body_ids),
         roller_mocaps=mocaps,
         roller_radius=params.support.roller_radius if rollers else math.inf,
+        axle_motors=axle_motor_ids(model, user.wheelsets) if axle_motor else (),
     )
+
+
+def _spin_joints(model: mujoco.MjModel, data: mujoco.MjData, wheelsets: Sequence[str]) -> list[str]:
+    """The name of each wheelset body's spin hinge (an axle motor's target)."""
+    names = []
+    for name in wheelsets:
+        body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+        dofs, _ = wheelset_dofs(model, data, body, name)
+        joint = mujoco.mj_id2name(
+            model, mujoco.mjtObj.mjOBJ_JOINT, int(model.dof_jntid[dofs[Dof.SPIN]])
+        )
+        if not joint:
+            raise ParameterError(
+                f"user model: wheelset body '{name}': its spin hinge has no name; name it "
+                "(the axle motor is attached to it by name)"
+            )
+        names.append(joint)
+    return names

@@ -58,14 +58,30 @@ def test_simulate_car_with_stream_keeps_every_csv_row(
 
 
 def test_vehicle_options_not_yet_supported_are_one_line(
-    run_cli: Callable[[Sequence[str]], object],
+    run_cli: Callable[[Sequence[str]], object], tmp_path: Path
 ) -> None:
     code, _, err = run_cli(  # type: ignore[misc]
-        ["simulate", "--vehicle", "car", "--axle-torque", "100"]
+        ["simulate", "--vehicle", "car", "--serve", "--out", tmp_path / "car.rrd"]
     )
-    assert code == 2 and err.count("\n") == 1 and "--axle-torque" in err
+    assert code == 2 and err.count("\n") == 1 and "--serve" in err
     code, _, err = run_cli(["simulate", "--vehicle", "no_such_car"])  # type: ignore[misc]
     assert code == 2 and err.count("\n") == 1 and "neither a shipped vehicle" in err
+
+
+def test_simulate_car_brakes_every_axle_with_its_mass(
+    run_cli: Callable[[Sequence[str]], object],
+) -> None:
+    """``--axle-torque -800 --vehicle-mass-per-axle 15000`` on the car: the JSON's impulse is
+    the speed change times the whole mass (4 axles x 15 t) within 1e-9."""
+    code, out, err = run_cli(  # type: ignore[misc]
+        ["simulate", "--vehicle", "car", "--speed", "30", "--duration", "0.2", "--no-flange",
+         "--axle-torque", "-800", "--vehicle-mass-per-axle", "15000", "--json"]
+    )  # fmt: skip
+    assert code == 0, err
+    payload = json.loads(out)
+    change = payload["vehicle_speed_end"] - payload["vehicle_speed_start"]
+    assert change < 0.0
+    assert 4 * 15000.0 * change == pytest.approx(payload["vehicle_impulse"], rel=1e-9)
 
 
 def test_a_scenario_names_its_vehicle(
