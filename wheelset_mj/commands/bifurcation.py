@@ -13,8 +13,9 @@ wheelset displaced, its absolute lateral displacement classified; the linear cri
 the any-model linearisation of the same model, creep law and kinematics (hunting band
 ``stability.VEHICLE_BAND``), and the JSON says where a flange limit cycle coexists with the
 stable centred state below it (``subcritical_speeds``, ``hard_loss_of_stability``). The
-diagram is ``DIR/bifurcation_<vehicle>_<support>_...``; ``--method ramp`` and ``--threads``
-are for the single wheelset only.
+diagram is ``DIR/bifurcation_<vehicle>_<support>_...``; ``--method ramp`` ramps the vehicle
+(the leading wheelset's lateral displacement measured), ``--threads`` steps its runs as
+``mujoco.batch.Batch`` groups, as for the single wheelset.
 
 Sweeps survive: every finished run is written as it completes to a results file (JSON lines,
 ``--results FILE``; default ``<stem>.jsonl`` beside the diagram in ``--out``, else in the current
@@ -160,8 +161,6 @@ def run(args: argparse.Namespace) -> int:
     if args.resume and args.force:
         raise ScenarioError("--resume and --force exclude each other: keep one")
     vehicle, params = vehicle_params_from_args(args)
-    if vehicle is not None:
-        _refuse_for_vehicles(args)
     profiles = params.profiles is not None  # real profiles: analysis.profile_hunting
     if profiles and args.no_flange:
         raise ScenarioError(
@@ -287,19 +286,6 @@ def run(args: argparse.Namespace) -> int:
     if results is not None:
         print(f"results: {results.path}")
     return 0
-
-
-def _refuse_for_vehicles(args: argparse.Namespace) -> None:
-    """What the sweep of a vehicle of several bodies does not take, in one line."""
-    for flag, given in (
-        ("--method ramp", args.method == "ramp"),
-        ("--threads (the Batch stepper)", args.threads is not None),
-    ):
-        if given:
-            raise ScenarioError(
-                f"bifurcation --vehicle {args.vehicle} does not take {flag} yet: drop it (it "
-                "works for --vehicle wheelset)"
-            )
 
 
 def _vehicle_options(

@@ -19,7 +19,15 @@ import mujoco
 import numpy as np
 from numba import njit
 
-from contact_plugin import GeometryModel, constrained_pose, pair_records
+from contact_plugin import (
+    RECORD_START,
+    USERDATA_PER_PAIR,
+    BlockHeader,
+    GeometryModel,
+    constrained_pose,
+    pair_block,
+    pair_records,
+)
 from wheelset_mj.dofs import Dof
 from wheelset_mj.models.builder import roller_quaternion
 from wheelset_mj.sim.limits import RUNAWAY_ROLL, RUNAWAY_VELOCITY, RUNAWAY_VERTICAL
@@ -83,6 +91,8 @@ class VehicleRun:
         self._ids = np.array(built.body_ids, dtype=np.int64)
         self._spin_dofs = np.array([w.dofs[Dof.SPIN] for w in built.wheelsets], dtype=np.int64)
         self._pose = np.zeros((len(built.body_ids), 6))
+        start = int(pair_block(model)[BlockHeader.USERDATA_START])
+        self._records = slice(start, start + built.n_pairs * USERDATA_PER_PAIR)
 
     @property
     def n_pairs(self) -> int:
@@ -134,10 +144,43 @@ class VehicleRun:
 
     def record(self, samples: VehicleSamples, index: int, data: mujoco.MjData) -> None:
         """Keep sample ``index`` of the current state."""
-        samples.time[index] = data.time
-        samples.poses[index] = self.poses(data)
-        samples.spins[index] = data.qvel[self._spin_dofs]
-        samples.wheels[index] = pair_records(data, self.n_pairs)
+        self.keep(
+            samples, index, data.time, data.xpos, data.xmat, data.qvel,
+            pair_records(data, self.n_pairs),
+        )  # fmt: skip
+
+    def keep(
+        self,
+        samples: VehicleSamples,
+        index: int,
+        time: float,
+        xpos: np.ndarray,
+        xmat: np.ndarray,
+        qvel: np.ndarray,
+        records: np.ndarray,
+    ) -> None:
+        """Keep sample ``index`` of a state given by its arrays (an ``MjData``'s, or one row
+        of a ``mujoco.batch.Batch``): time [s], xpos (nbody, 3), xmat (nbody, 9), qvel and
+        the (pairs, N_WHEEL_OUTPUTS) contact records; the poses stay for ``within_limits``."""
+        body_poses_nb(xpos, xmat, self._ids, self.nominal, self._pose)
+        samples.time[index] = time
+        samples.poses[index] = self._pose
+        samples.spins[index] = qvel[self._spin_dofs]
+        samples.wheels[index] = records
+
+    def records_of(self, userdata: np.ndarray) -> np.ndarray:
+        """(pairs, N_WHEEL_OUTPUTS) the contact records held in a userdata row (``keep``)."""
+        rows = userdata[self._records].reshape(self.n_pairs, USERDATA_PER_PAIR)
+        return rows[:, RECORD_START:]
+
+    def within_limits(self, qpos: np.ndarray, qvel: np.ndarray, derail: float) -> bool:
+        """``check``'s fast path on the state arrays and the poses of the last ``keep``."""
+        return bool(
+            _within_limits_nb(
+                qpos, qvel, self._rate_dofs, self._pose, self._ws_rows, derail,
+                RUNAWAY_VELOCITY, RUNAWAY_VERTICAL, RUNAWAY_ROLL,
+            )
+        )  # fmt: skip
 
     def turn_rollers(self, data: mujoco.MjData, travel: float) -> None:
         """Draw every roller pair turned by ``travel / r_r`` [rad] about +y (``travel`` [m]:
@@ -151,10 +194,7 @@ class VehicleRun:
     def check(self, data: mujoco.MjData, derail: float) -> tuple[RunStatus, str] | None:
         """``None`` within every limit, else the status and a message naming the wheelset,
         the limit and the time."""
-        if _within_limits_nb(  # the poses of the last ``record`` (the run samples, then checks)
-            data.qpos, data.qvel, self._rate_dofs, self._pose, self._ws_rows, derail,
-            RUNAWAY_VELOCITY, RUNAWAY_VERTICAL, RUNAWAY_ROLL,
-        ):  # fmt: skip
+        if self.within_limits(data.qpos, data.qvel, derail):  # the last ``record``'s poses
             return None
         t = float(data.time)
         if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):

@@ -160,14 +160,14 @@ def analyse(
     ``large``: v0 [m] of the large branch and of the ramp (None: 1.5 x the flange clearance);
     ``linear``: the linear critical speed [m/s] (None if none) and its reason, found otherwise
     (None: ``critical.linear_critical_speed`` of ``kinematics``, the single wheelset's).
-    ``vehicle``: the vehicle swept (``RunSpec.vehicle``; None: the single wheelset; sweep
-    only, with ``linear`` given); ``dt``: the runs' time step [s] (None: the default)."""
+    ``vehicle``: the vehicle swept or ramped (``RunSpec.vehicle``; None: the single wheelset;
+    with ``linear`` given); ``dt``: the runs' time step [s] (None: the default)."""
     meth = method if isinstance(method, Method) else parse_method(method)
     grid = speed_grid(speeds)
-    if vehicle is not None and (meth is not Method.SWEEP or linear is None):
+    if vehicle is not None and linear is None:
         raise ScenarioError(
-            f"vehicle '{vehicle.name}': the bifurcation of a vehicle of several bodies is a "
-            "sweep with its linear critical speed given; use method 'sweep'"
+            f"vehicle '{vehicle.name}': the bifurcation of a vehicle of several bodies needs "
+            "its linear critical speed given (linear=, the any-model linearisation)"
         )
     v_lin, lin_reason = linear_critical_speed(params, kinematics) if linear is None else linear
     options: dict[str, Any] = {} if vehicle is None else {"vehicle": vehicle}
@@ -196,7 +196,7 @@ def analyse(
             raise ScenarioError("the ramp method needs LO < HI in --speeds")
         ramp_result = ramp(
             params, grid[-1], grid[0], creep_model, kinematics, flange, rate=rate,
-            initial_lateral=large,
+            initial_lateral=large, vehicle=vehicle,
         )  # fmt: skip
         half = 0.5 * (grid[1] - grid[0])
         ramp_points = tuple((v, *ramp_result.amplitude_at(v, half)) for v in grid)

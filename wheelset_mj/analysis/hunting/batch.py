@@ -10,6 +10,11 @@ steps, then one vectorised pass keeps the samples and applies ``wheelset_mj.sim.
 checks (a simulation that stops leaves the batch). The samples and the verdict are those of
 ``Simulation.run``: the same steps, the same kept samples (the contact records are brought to
 the sampled state by stepping with ``mjSTAGE_VEL``), the same limits.
+
+Any vehicle runs so (``RunSpec.vehicle``): its samples are kept from the batch's rows of
+``xpos``, ``xmat``, ``qvel`` and the block's userdata region by the vehicle's own
+``sim.vehicle_run.VehicleRun.keep`` and checked by its limits (``within_limits``, then
+``check`` on the row's ``MjData`` for the message), as ``Simulation.run`` does.
 """
 
 from __future__ import annotations
@@ -49,11 +54,6 @@ def run_batch(specs: Sequence[RunSpec], threads: int) -> list[RunOutcome]:
     the runs concerned."""
     if threads < 1:
         raise ScenarioError(f"threads must be >= 1, got {threads}")
-    if any(s.vehicle is not None for s in specs):
-        raise ScenarioError(
-            "the Batch stepper (threads) runs the single wheelset only; run a vehicle of "
-            "several bodies on processes (jobs)"
-        )
     outcomes: list[RunOutcome | None] = [None] * len(specs)
     pending = list(range(len(specs)))
     durations = [s.duration for s in specs]
@@ -91,6 +91,7 @@ def _group_key(spec: RunSpec, sim: Simulation, duration: float) -> tuple[Any, ..
         model.nv,
         model.nbody,
         model.nmocap,
+        model.nu,
         model.nuserdata,
         model.nnumericdata,
     )
@@ -129,13 +130,19 @@ def _run_group(
     install_native()
     for spec, sim in zip(specs, sims, strict=True):
         sim.reset(spec.initial_lateral)
-        sim.samples = SampleBuffers(n_samples)
+        sim.samples = (
+            SampleBuffers(n_samples)
+            if sim.fleet is None
+            else VehicleSamples(sim.fleet.layout, n_samples)
+        )
     batch = Batch(first.model, n, nthread=threads, persistent=True)
     batch.set_models([sim.model for sim in sims])
-    fields = {name: batch.bind(name) for name in ("qpos", "qvel", "userdata", "xfrc_applied")}
+    state = ("qpos", "qvel", "userdata", "xfrc_applied", "ctrl")
+    fields = {name: batch.bind(name) for name in state}
     for k, sim in enumerate(sims):
         for name, view in fields.items():
             view[k] = getattr(sim.data, name)
+    poses = (batch.bind("xpos"), batch.bind("xmat")) if first.fleet is not None else None
     clock = batch.bind("time")
     clock[:] = 0.0
     record_cols = slice(RECORD_START, RECORD_START + N_WHEEL_OUTPUTS)
@@ -145,7 +152,11 @@ def _run_group(
     steps = np.zeros(n, dtype=int)
     verdicts: list[tuple[RunStatus, str]] = [(RunStatus.COMPLETED, "completed")] * n
     for sim in sims:
-        _keep(sim, 0, sim.data.time, sim.data.qpos, sim.data.qvel, sim.data.userdata, record_cols)
+        if sim.fleet is None:
+            d = sim.data
+            _keep(sim, 0, d.time, d.qpos, d.qvel, d.userdata, record_cols)
+        else:
+            sim._record(0)
     start = time.perf_counter()
     for index in range(1, n_samples):
         ids = np.nonzero(active)[0]
@@ -155,14 +166,22 @@ def _run_group(
         qpos, qvel = fields["qpos"][ids], fields["qvel"][ids]
         ud = fields["userdata"][ids]
         now = clock[ids]
-        for j, sim_id in enumerate(ids.tolist()):
-            _keep(sims[sim_id], index, now[j], qpos[j], qvel[j], ud[j], record_cols)
         steps[ids] += stride
         kept[ids] = index + 1
-        bad = ~_within_limits(qpos, qvel, derail[ids])
-        for k in ids[bad]:
+        if poses is None:
+            for j, sim_id in enumerate(ids.tolist()):
+                _keep(sims[sim_id], index, now[j], qpos[j], qvel[j], ud[j], record_cols)
+            bad = ids[~_within_limits(qpos, qvel, derail[ids])]
+        else:
+            bad = _keep_vehicles(sims, ids, index, now, poses, qpos, qvel, ud, derail)
+        for k in bad:
             data = batch.get_data(int(k))
-            verdict = check_state(data, sims[k].frame_speed, float(derail[k]))
+            fleet = sims[k].fleet
+            verdict = (
+                check_state(data, sims[k].frame_speed, float(derail[k]))
+                if fleet is None
+                else fleet.check(data, float(derail[k]))
+            )
             verdicts[k] = verdict or (RunStatus.DIVERGED, "left the limits")
             active[k] = False
         warnings = _warnings(batch, ids)
@@ -195,6 +214,32 @@ def _keep(
     b.spin_rate[index] = qvel[Dof.SPIN]
     records = userdata[: 2 * USERDATA_PER_PAIR].reshape(2, USERDATA_PER_PAIR)
     b.wheels[index] = records[:, record_cols]
+
+
+def _keep_vehicles(
+    sims: Sequence[Simulation],
+    ids: np.ndarray,
+    index: int,
+    now: np.ndarray,
+    poses: tuple[np.ndarray, np.ndarray],
+    qpos: np.ndarray,
+    qvel: np.ndarray,
+    userdata: np.ndarray,
+    derail: np.ndarray,
+) -> list[int]:
+    """Keep sample ``index`` of every vehicle ``ids`` from the batch's rows (``VehicleRun.keep``);
+    the ids of those beyond their limits (``VehicleRun.within_limits``)."""
+    xpos, xmat = poses[0][ids], poses[1][ids]
+    bad = []
+    for j, k in enumerate(ids.tolist()):
+        fleet = sims[k].fleet
+        samples = sims[k].samples
+        assert fleet is not None and isinstance(samples, VehicleSamples)
+        records = fleet.records_of(userdata[j])
+        fleet.keep(samples, index, float(now[j]), xpos[j], xmat[j], qvel[j], records)
+        if not fleet.within_limits(qpos[j], qvel[j], float(derail[k])):
+            bad.append(k)
+    return bad
 
 
 def _within_limits(qpos: np.ndarray, qvel: np.ndarray, derail: np.ndarray) -> np.ndarray:

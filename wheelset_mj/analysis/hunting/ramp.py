@@ -6,6 +6,11 @@ speed is the speed at the last peak of |v| above ``threshold_fraction`` (default
 amplitude at the start of the ramp: where hunting dies out. A finite rate lags the
 quasi-static answer (slow passage through the bifurcation): lower the rate to check.
 
+Any vehicle ramps the same way (``vehicle``, ``wheelset_mj.vehicles``): the leading wheelset
+starts from v0 and its lateral displacement is the measured signal (``hunting.measure``, as the
+sweep's ``RunSpec.measure``); every wheelset's spin follows the speed (``Simulation``'s speed
+profile), and the time step is the whole model's stable step at the end speed.
+
 SI units: speeds V [m/s], rate [m/s^2], v lateral (y left) [m], times [s].
 """
 
@@ -13,10 +18,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from wheelset_mj.analysis.hunting.critical import NonlinearCritical
+from wheelset_mj.analysis.hunting.measure import ABSOLUTE, hunting_signal
 from wheelset_mj.analysis.hunting.runs import (
     DEFAULT_SAMPLE_RATE,
     LARGE_DISTURBANCE_FACTOR,
@@ -24,6 +31,7 @@ from wheelset_mj.analysis.hunting.runs import (
 from wheelset_mj.analysis.signals import peak_envelope
 from wheelset_mj.config.params import Params
 from wheelset_mj.errors import ScenarioError
+from wheelset_mj.vehicles.data import VehicleData
 
 __all__ = ["DEFAULT_RAMP_RATE", "RampResult", "ramp"]
 
@@ -73,11 +81,15 @@ def ramp(
     threshold_fraction: float = 0.05,
     sample_rate: float = DEFAULT_SAMPLE_RATE,
     fastsim_grid: tuple[int, int] = (20, 20),
+    vehicle: VehicleData | None = None,
+    measure: str = ABSOLUTE,
 ) -> RampResult:
     """Ramp-down method: hold ``start_speed`` [m/s] for ``hold`` [s] from v0 =
     ``initial_lateral`` [m] (default the large disturbance), then lower the speed at ``rate``
     [m/s^2] to ``end_speed`` [m/s]; hunting has died at the last peak of |v| above
-    ``threshold_fraction`` x the amplitude at the start of the ramp."""
+    ``threshold_fraction`` x the amplitude at the start of the ramp. ``vehicle``: the vehicle
+    ramped (None: the single wheelset of ``params``), ``measure`` its hunting signal (module
+    docstring)."""
     from wheelset_mj.sim.simulation import Simulation
     from wheelset_mj.sim.timestep import stable_time_step
 
@@ -98,19 +110,18 @@ def ramp(
     def profile(t: float) -> float:
         return max(end_speed, start_speed - rate * max(0.0, t - hold))
 
-    dt = stable_time_step(params, end_speed, flange=flange).default
-    sim = Simulation(
-        params,
-        start_speed,
-        creep_model=creep_model,
-        kinematics=kinematics,
-        dt=dt,
-        flange=flange,
-        fastsim_grid=fastsim_grid,
-    )
+    options: dict[str, Any] = {
+        "creep_model": creep_model, "kinematics": kinematics, "flange": flange,
+        "fastsim_grid": fastsim_grid, "vehicle": vehicle,
+    }  # fmt: skip
+    if vehicle is None:
+        dt = stable_time_step(params, end_speed, flange=flange).default
+    else:  # the whole model's guard at the lowest speed of the ramp
+        dt = Simulation(params, end_speed, **options).step_limit.default
+    sim = Simulation(params, start_speed, dt=dt, **options)
     result = sim.run(duration, initial_lateral=v0, sample_rate=sample_rate, speed_profile=profile)
     speeds = result.metadata["speed"]
-    t_peak, a_peak = peak_envelope(result.time, result.lateral)
+    t_peak, a_peak = peak_envelope(result.time, hunting_signal(result, vehicle, measure))
     v_peak = np.interp(t_peak, result.time, speeds)
     in_hold = (t_peak >= hold - 1.0) & (t_peak < hold)
     start_amp = float(np.mean(a_peak[in_hold])) if np.any(in_hold) else 0.0

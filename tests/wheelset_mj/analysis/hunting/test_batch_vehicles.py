@@ -1,0 +1,62 @@
+"""The Batch stepper (``bifurcation --threads``) for vehicles of several bodies: every sample
+and every verdict equal to the serial ``Simulation.run``, bit for bit."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from wheelset_mj.analysis.hunting import batch
+from wheelset_mj.analysis.hunting.runs import Branch, RunSpec, run_one, simulation_of
+from wheelset_mj.config.params import load_params
+from wheelset_mj.vehicles.data import load_vehicle
+
+LAW = "vermeulen-johnson"
+UNSTABLE = {"bogie": 90.0, "car": 230.0}  # [m/s] well above each one's V_c (54.6, 170.6)
+
+
+def _specs(vehicle: str, support: str) -> list[RunSpec]:
+    params = load_params("cooperrider_bogie").with_support(support)
+    v = load_vehicle(vehicle)
+    base = RunSpec(
+        params, 50.0, Branch.SMALL, 5e-4, duration=1.0, max_duration=1.0, creep_model=LAW,
+        vehicle=v,
+    )  # fmt: skip
+    return [
+        base,
+        dataclasses.replace(base, speed=60.0),
+        dataclasses.replace(base, speed=60.0, branch=Branch.LARGE, initial_lateral=9e-3),
+        # no flange far above V_c from 9 mm: the run derails within the second (a verdict)
+        dataclasses.replace(base, speed=UNSTABLE[vehicle], branch=Branch.LARGE,
+                            initial_lateral=9e-3, flange=False),
+    ]  # fmt: skip
+
+
+@pytest.mark.parametrize("vehicle", ["bogie", pytest.param("car", marks=pytest.mark.slow)])
+@pytest.mark.parametrize("support", ["track", "rollers"])
+def test_batch_samples_equal_the_serial_runs_bit_for_bit(vehicle: str, support: str) -> None:
+    """Four runs of one vehicle (speeds 50, 60, 60 m/s and one far above V_c without flange,
+    which derails) stepped as
+    one Batch on 2 threads: every body series and every contact record of every sample is
+    the serial run's, bit for bit, with the same status, message and steps; the outcomes
+    classify the same."""
+    specs = _specs(vehicle, support)
+    batched = batch._simulate(specs, [s.duration for s in specs], threads=2)
+    statuses = set()
+    for spec, result in zip(specs, batched, strict=True):
+        serial = simulation_of(spec).run_config(spec.run_config())
+        assert (result.status, result.message, result.steps) == (
+            serial.status, serial.message, serial.steps,
+        )  # fmt: skip
+        assert np.array_equal(result.time, serial.time)
+        for body, channels in serial.bodies.items():
+            for channel, values in channels.items():
+                assert np.array_equal(result.bodies[body][channel], values), (body, channel)
+        for name, values in serial.wheels.items():
+            assert np.array_equal(result.wheels[name], values), name
+        assert result.wheel_labels == serial.wheel_labels
+        statuses.add(result.status.value)
+    assert statuses == {"completed", "derailed"}
+    assert batch.run_batch(specs, threads=2) == [run_one(s) for s in specs]
