@@ -1,11 +1,23 @@
-"""``wheelset-mj compare``: the whole track-vs-rollers report (markdown, PNG figures, .rrd)."""
+"""``wheelset-mj compare``: the whole track-vs-rollers report (markdown, PNG figures, .rrd).
+
+``--vehicle wheelset`` (the default): the single wheelset's report, the paper's results and the
+tool's (``output.report.report``). ``--vehicle bogie|car|FILE``: the report of that vehicle
+(``output.report.vehicle_report``: the vehicle, its statics, its linear stability on track and
+rigs, its nonlinear hunting), computed with its wheelsets' parameter set; it writes no
+recordings.
+"""
 
 from __future__ import annotations
 
 import argparse
 from typing import Any
 
-from wheelset_mj.commands.common import params_from_args
+from wheelset_mj.commands.common import (
+    add_vehicle_arguments,
+    is_general_vehicle,
+    params_from_args,
+    vehicle_params_from_args,
+)
 
 
 def register(sub: Any, parent: argparse.ArgumentParser) -> None:
@@ -17,6 +29,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--out", default="report", metavar="DIR", help="output folder (default: report)")
     p.add_argument("--no-recordings", action="store_true", help="skip the .rrd recordings")
+    add_vehicle_arguments(p)
     p.set_defaults(handler=run)
 
 
@@ -24,8 +37,16 @@ def run(args: argparse.Namespace) -> int:
     """Write DIR/report.md with its figures and recordings; print where."""
     from wheelset_mj.output.report.report import make_report, stderr_progress
 
-    params = params_from_args(args)
-    report = make_report(params, args.out, record=not args.no_recordings, progress=stderr_progress)
+    if is_general_vehicle(args):
+        from wheelset_mj.output.report.vehicle_report import make_vehicle_report
+
+        vehicle, params = vehicle_params_from_args(args)
+        report, _ = make_vehicle_report(params, vehicle, args.out, progress=stderr_progress)
+    else:
+        params = params_from_args(args)
+        report = make_report(
+            params, args.out, record=not args.no_recordings, progress=stderr_progress
+        )
     print(f"report: {report.out_dir / 'report.md'}")
     for path in report.figures + report.recordings:
         print(f"  {path}")

@@ -32,7 +32,17 @@ from wheelset_mj.analysis.stability.any_model import (
 from wheelset_mj.config.params import Params, load_params
 from wheelset_mj.sim.simulation import Simulation
 
-__all__ = ["FIGURE", "VehicleSectionRecord", "compute", "render"]
+__all__ = [
+    "FIGURE",
+    "BracketRun",
+    "LinearCase",
+    "VehicleSectionRecord",
+    "bracket_runs",
+    "compute",
+    "hunting_mode",
+    "linear_critical",
+    "render",
+]
 
 FIGURE = "vehicles"  # key of the section's figure in ``render``'s figure_names
 VEHICLE_SET = "cooperrider_bogie"
@@ -101,7 +111,11 @@ class VehicleSectionRecord:
         return rig.speed / track.speed
 
 
-def _linear(params: Params, vehicle: str, kinematics: str, radius: float) -> AnyCriticalSpeed:
+def linear_critical(
+    params: Params, vehicle: object, kinematics: str, radius: float
+) -> AnyCriticalSpeed:
+    """The linear critical speed of ``vehicle`` (a shipped name, a file or ``VehicleData``) on
+    track (``radius`` inf) or on the rig of roller radius ``radius`` [m]."""
     if math.isinf(radius):
         support = params.with_support("track")
     else:
@@ -109,15 +123,18 @@ def _linear(params: Params, vehicle: str, kinematics: str, radius: float) -> Any
     return critical_speed(vehicle_factory(support, vehicle, kinematics), SPEEDS, band=BAND)
 
 
-def _mode(params: Params, crit: AnyCriticalSpeed) -> tuple[tuple[str, float, float], ...]:
-    """The car's hunting mode at V_c: lateral and yaw velocity amplitudes of every joint
-    (relative to its parent body) against the leading wheelset's lateral one."""
+def hunting_mode(
+    params: Params, crit: AnyCriticalSpeed, vehicle: object = "car", lead: str = "bogie1/axle1"
+) -> tuple[tuple[str, float, float], ...]:
+    """The hunting mode of ``vehicle`` at its track V_c (``crit``, exact kinematics): lateral
+    and yaw velocity amplitudes of every joint (relative to its parent body) against the
+    lateral one of wheelset ``lead``."""
     if crit.speed is None or crit.at_critical is None:
         return ()
-    state = vehicle_factory(params.with_support("track"), "car", "exact")(crit.speed)
+    state = vehicle_factory(params.with_support("track"), vehicle, "exact")(crit.speed)
     names = state.names
     mode = crit.at_critical.mode
-    pivot = mode[names.index("bogie1/axle1/lateral")]
+    pivot = mode[names.index(f"{lead}/lateral")]
     rows = []
     for k, name in enumerate(names):
         if name.rsplit("/", 1)[-1] in ("lateral", "yaw"):
@@ -126,7 +143,11 @@ def _mode(params: Params, crit: AnyCriticalSpeed) -> tuple[tuple[str, float, flo
     return tuple(rows)
 
 
-def _bracket(params: Params, critical: float) -> tuple[BracketRun, ...]:
+def bracket_runs(
+    params: Params, critical: float, vehicle: object = "car"
+) -> tuple[BracketRun, ...]:
+    """Runs of ``vehicle`` at ``BRACKET_FRACTIONS`` of ``critical`` [m/s] on track and on the
+    ``BRACKET_RADIUS`` rig, from the small and the large disturbance (module docstring)."""
     runs = []
     large = LARGE_FACTOR * params.flange.clearance
     for support in ("track", "rollers"):
@@ -135,7 +156,7 @@ def _bracket(params: Params, critical: float) -> tuple[BracketRun, ...]:
             p = p.with_overrides([f"support.roller_radius={BRACKET_RADIUS}"])
         for fraction in BRACKET_FRACTIONS:
             speed = round(fraction * critical, 1)
-            sim = Simulation(p, speed, vehicle="car")
+            sim = Simulation(p, speed, vehicle=vehicle)  # type: ignore[arg-type]
             for v0 in (SMALL_DISTURBANCE, large):
                 result = sim.run(RUN_DURATION, initial_lateral=v0, sample_rate=200.0)
                 tail = result.time >= (1.0 - SETTLED) * result.duration
@@ -158,18 +179,18 @@ def compute(
             if progress is not None:
                 progress(f"vehicles: {vehicle}, {kinematics} kinematics, track and rigs")
             for radius in (math.inf, *RADII):
-                crit = _linear(vehicle_params, vehicle, kinematics, radius)
+                crit = linear_critical(vehicle_params, vehicle, kinematics, radius)
                 if vehicle == "car" and kinematics == "exact" and math.isinf(radius):
                     car_track = crit
                 freq = None if crit.at_critical is None else crit.at_critical.frequency
                 cases.append(LinearCase(vehicle, kinematics, radius, crit.speed, freq, crit.reason))
-    mode = () if car_track is None else _mode(vehicle_params, car_track)
+    mode = () if car_track is None else hunting_mode(vehicle_params, car_track)
     bracket: tuple[BracketRun, ...] = ()
     critical = None if car_track is None else car_track.speed
     if critical is not None:
         if progress is not None:
             progress("vehicles: the car's nonlinear bracket on track and rig")
-        bracket = _bracket(vehicle_params, critical)
+        bracket = bracket_runs(vehicle_params, critical)
     return VehicleSectionRecord(VEHICLE_SET, tuple(cases), mode, bracket, critical)
 
 
