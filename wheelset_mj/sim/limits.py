@@ -64,12 +64,31 @@ def warning_counts(d: Any) -> tuple[int, ...]:
     return tuple(int(d.warning[code].number) for code, _ in INSTABILITY_WARNINGS)
 
 
-def check_warnings(d: Any, before: tuple[int, ...], t_start: float) -> str | None:
+class WarningWatch:
+    """``warning_counts`` of one ``MjData`` through its counters' wrappers made once: each
+    ``d.warning[code]`` builds a new wrapper (about 3 us, four per call), while a kept one
+    reads the live counter (``mj_resetData`` clears it in place)."""
+
+    def __init__(self, d: Any) -> None:
+        self._stats = tuple(d.warning[code] for code, _ in INSTABILITY_WARNINGS)
+
+    def counts(self) -> tuple[int, ...]:
+        """The counters now, as ``warning_counts``."""
+        return tuple(int(stat.number) for stat in self._stats)
+
+
+def check_warnings(
+    d: Any, before: tuple[int, ...], t_start: float, now: tuple[int, ...] | None = None
+) -> str | None:
     """``None`` if no instability counter of ``d`` rose since ``before`` (``warning_counts``,
     taken at time ``t_start`` [s] before the step batch), else a one-line message naming the
     warning, the DOF MuJoCo reported and what to change (``d.time`` is meaningless after the
-    reset, so the message names ``t_start``)."""
-    now = warning_counts(d)
+    reset, so the message names ``t_start``); ``now``: the counters now, if already read
+    (``WarningWatch.counts``)."""
+    if now is None:
+        now = warning_counts(d)
+    elif now == before:
+        return None
     for (code, name), old, new in zip(INSTABILITY_WARNINGS, before, now, strict=True):
         if new > old:
             info = int(d.warning[code].lastinfo)

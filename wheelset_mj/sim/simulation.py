@@ -88,10 +88,10 @@ from wheelset_mj.models.builder import (
 from wheelset_mj.models.rig import AXLE_MOTOR, DrivenRig, build_scene, is_driven
 from wheelset_mj.sim.contact_callback import ContactCallback, installed
 from wheelset_mj.sim.limits import (
+    WarningWatch,
     check_state,
     check_warnings,
     install_warning_handler,
-    warning_counts,
 )
 from wheelset_mj.sim.longitudinal import VehicleDynamics, check_vehicle_mass
 from wheelset_mj.sim.observers import ObserverSet
@@ -310,6 +310,10 @@ class Simulation:
         self.model = self.built.model
         self.model.opt.integrator = self.integrator.mujoco
         self.data = mujoco.MjData(self.model)
+        self._warnings = WarningWatch(self.data)  # its instability counters, read per sample
+        self._fleet_records = (  # a vehicle's contact records: a live view of data.userdata
+            None if self.fleet is None else self.fleet.records_of(self.data.userdata)
+        )
         self.n_pairs = 2 if self.fleet is None else self.fleet.n_pairs
         self._pair_contacts = [pair_contact(self.model, k) for k in range(self.n_pairs)]
         self.callback = ContactCallback(self.setup, compiled=False)
@@ -584,7 +588,7 @@ class Simulation:
         status, message, steps, kept = RunStatus.COMPLETED, "completed", 0, 1
         if failure is not None:
             status, message = RunStatus.FAILED, failure
-        counts = warning_counts(d)
+        counts = self._warnings.counts()
         progress_every = max(1, (n_samples - 1) // 100)
         derail = self.params.flange.derailment_displacement
         start = time.perf_counter()
@@ -597,7 +601,7 @@ class Simulation:
                     t_start = float(d.time)
                     self._advance(stride)
                     steps += stride
-                    warned = check_warnings(d, counts, t_start)
+                    warned = check_warnings(d, counts, t_start, self._warnings.counts())
                     if warned is not None:  # MuJoCo reset the state: keep nothing of it
                         status, message = RunStatus.DIVERGED, warned
                         break
@@ -733,9 +737,11 @@ class Simulation:
 
     @property
     def wheel_records(self) -> np.ndarray:
-        """(2, N_WHEEL_OUTPUTS) contact records (right, left; ``forces.WheelOut`` columns) at
-        the current state."""
-        if self.compiled or self.fleet is not None:
+        """(pairs, N_WHEEL_OUTPUTS) contact records (per wheelset right, left;
+        ``forces.WheelOut`` columns) at the current state."""
+        if self._fleet_records is not None:  # a view through the block's offsets found once
+            return self._fleet_records
+        if self.compiled:
             return pair_records(self.data, self.n_pairs)
         return self.callback.wheel_outputs
 
@@ -749,10 +755,10 @@ class Simulation:
         state was reset: ``limits.check_warnings``) raises ``NumericalError`` naming it."""
         if not (isinstance(n, int) and n >= 1):
             raise ScenarioError(f"step: n must be an integer >= 1, got {n!r}")
-        counts, t_start = warning_counts(self.data), float(self.data.time)
+        counts, t_start = self._warnings.counts(), float(self.data.time)
         with self._contact_active():
             self._advance(n)
-            warned = check_warnings(self.data, counts, t_start)
+            warned = check_warnings(self.data, counts, t_start, self._warnings.counts())
             if warned is not None:
                 raise NumericalError(f"step: {warned}")
             self._evaluate()
@@ -780,7 +786,7 @@ class Simulation:
         d = self.data
         b = self.samples
         if self.fleet is not None and isinstance(b, VehicleSamples):
-            self.fleet.record(b, index, d)
+            self.fleet.record(b, index, d, self._fleet_records)
             if self.rig is not None:
                 self.rig.record(index, d)
             travel = -self.current_speed * d.time - self._travel_offset

@@ -26,7 +26,6 @@ from contact_plugin import (
     GeometryModel,
     constrained_pose,
     pair_block,
-    pair_records,
 )
 from wheelset_mj.dofs import Dof
 from wheelset_mj.models.builder import roller_quaternion
@@ -92,7 +91,8 @@ class VehicleRun:
         self._spin_dofs = np.array([w.dofs[Dof.SPIN] for w in built.wheelsets], dtype=np.int64)
         self._pose = np.zeros((len(built.body_ids), 6))
         start = int(pair_block(model)[BlockHeader.USERDATA_START])
-        self._records = slice(start, start + built.n_pairs * USERDATA_PER_PAIR)
+        self._n_pairs = built.n_pairs
+        self._records = slice(start, start + self._n_pairs * USERDATA_PER_PAIR)
 
     @property
     def n_pairs(self) -> int:
@@ -142,12 +142,18 @@ class VehicleRun:
         body_poses_nb(data.xpos, data.xmat, self._ids, self.nominal, self._pose)
         return self._pose
 
-    def record(self, samples: VehicleSamples, index: int, data: mujoco.MjData) -> None:
-        """Keep sample ``index`` of the current state."""
-        self.keep(
-            samples, index, data.time, data.xpos, data.xmat, data.qvel,
-            pair_records(data, self.n_pairs),
-        )  # fmt: skip
+    def record(
+        self,
+        samples: VehicleSamples,
+        index: int,
+        data: mujoco.MjData,
+        records: np.ndarray | None = None,
+    ) -> None:
+        """Keep sample ``index`` of the current state (``records``: the live view of its
+        contact records, ``records_of(data.userdata)``, if the caller keeps one)."""
+        if records is None:
+            records = self.records_of(data.userdata)
+        self.keep(samples, index, data.time, data.xpos, data.xmat, data.qvel, records)
 
     def keep(
         self,
@@ -170,7 +176,7 @@ class VehicleRun:
 
     def records_of(self, userdata: np.ndarray) -> np.ndarray:
         """(pairs, N_WHEEL_OUTPUTS) the contact records held in a userdata row (``keep``)."""
-        rows = userdata[self._records].reshape(self.n_pairs, USERDATA_PER_PAIR)
+        rows = userdata[self._records].reshape(self._n_pairs, USERDATA_PER_PAIR)
         return rows[:, RECORD_START:]
 
     def within_limits(self, qpos: np.ndarray, qvel: np.ndarray, derail: float) -> bool:
