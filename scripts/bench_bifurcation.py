@@ -30,8 +30,12 @@ def _worker_start() -> float:
     params = reference_params().with_overrides(SUSPENSION)
     bif.run_one(
         bif.RunSpec(
-            params, 50.0, bif.Branch.SMALL, 5e-4, duration=0.2, windows=2, settle_fraction=0.0
-        )
+            params,
+            bif.sweep_run(50.0, 5e-4, duration=0.2),
+            bif.Branch.SMALL,
+            windows=2,
+            settle_fraction=0.0,
+        )  # fmt: skip
     )
     return time.perf_counter() - t0
 

@@ -29,7 +29,7 @@ from mujoco.batch import Batch
 
 from contact_plugin.component.native import install_native
 from wheelset_mj.analysis.hunting.batch import run_batch
-from wheelset_mj.analysis.hunting.runs import Branch, RunSpec
+from wheelset_mj.analysis.hunting.runs import Branch, RunSpec, sweep_run
 from wheelset_mj.config.params import Params, load_params
 from wheelset_mj.sim.simulation import Simulation
 
@@ -133,7 +133,7 @@ def main() -> None:
 
 def _sweep_time(params: Params, threads: int) -> float:
     specs = [
-        RunSpec(params, float(speed), Branch.SMALL, 5e-4, duration=2.0, max_duration=2.0)
+        RunSpec(params, sweep_run(speed, 5e-4, duration=2.0), Branch.SMALL, max_duration=2.0)
         for speed in np.linspace(55.0, 90.0, 8)
     ]
     best = float("inf")

@@ -101,14 +101,16 @@ def test_failed_points_leave_the_critical_speed_unbracketed():
     """sweep_critical with a failed run below the lowest hunting speed: no speed, the reason
     names the failed speed and --resume; a failed run above it changes nothing."""
     params = reference_params()
-    spec = bif.RunSpec(params, 90.0, bif.Branch.SMALL, 5e-4)
+    spec = bif.RunSpec(params, bif.sweep_run(90.0, 5e-4), bif.Branch.SMALL)
 
     def outcome(v, hunting):
         return bif.RunOutcome(
             v, bif.Branch.SMALL, 5e-4, "completed", None, hunting, 0.0, None, (), 0, 0, 0, "", 1, 1
         )
 
-    failed = failed_outcome(bif.RunSpec(params, 90.0, bif.Branch.LARGE, 1e-2), "worker died")
+    failed = failed_outcome(
+        bif.RunSpec(params, bif.sweep_run(90.0, 1e-2), bif.Branch.LARGE), "worker died"
+    )
     assert failed.failed and not failed.hunting and spec.speed == failed.speed
     points = bif.points_from_outcomes([outcome(80.0, False), failed, outcome(100.0, True)])
     crit = bif.sweep_critical(points)
@@ -325,7 +327,8 @@ def test_results_file_refuses_a_foreign_file_and_keys_follow_the_spec(tmp_path):
     assert spec_key(a) == spec_key(bif.RunSpec(**{**a.__dict__}))
     relabelled = dataclasses.replace(a, params=dataclasses.replace(params, source="elsewhere"))
     assert spec_key(relabelled) == spec_key(a)
-    assert spec_key(dataclasses.replace(a, duration=a.duration * (1 + 1e-15))) != spec_key(a)
+    longer = dataclasses.replace(a.run, duration=a.duration * (1 + 1e-15))
+    assert spec_key(dataclasses.replace(a, run=longer)) != spec_key(a)
 
 
 @pytest.mark.slow

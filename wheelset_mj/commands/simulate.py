@@ -357,14 +357,10 @@ def _run(args: argparse.Namespace) -> int:
         params = params.with_overrides(overrides)
     if scenario.support is not None:
         params = params.with_support(scenario.support)
-    sim = Simulation(
+    run = scenario.run  # the one run configuration, from the file and the flags
+    sim = Simulation.from_config(
         params,
-        speed=scenario.speed,
-        creep_model=scenario.creep_model,
-        kinematics=scenario.kinematics,
-        dt=scenario.dt,
-        flange=scenario.flange,
-        fastsim_grid=scenario.fastsim_grid,
+        run,
         axle_motor=args.axle_torque is not None,
         vehicle_mass=args.vehicle_mass_per_axle,
         polach=POLACH_SETS[args.polach_set],
@@ -389,13 +385,10 @@ def _run(args: argparse.Namespace) -> int:
         if "rrd" in targets:
             recorder = _recorder(sim, targets["rrd"], args.serve)
             observers.append(recorder)
-        progress, close_progress = _progress_bar(scenario.duration)
+        progress, close_progress = _progress_bar(run.duration)
         try:
-            result = sim.run(
-                scenario.duration,
-                initial_lateral=scenario.initial_lateral,
-                initial_yaw=scenario.initial_yaw,
-                sample_rate=scenario.sample_rate,
+            result = sim.run_config(
+                run,
                 observers=tuple(observers),
                 progress=progress,
                 keep_samples=not args.stream,
@@ -403,7 +396,7 @@ def _run(args: argparse.Namespace) -> int:
         finally:
             close_progress()
         payload = summary(result, paths)
-        payload.update(_indices_summary(sim, result, params, scenario.flange))
+        payload.update(_indices_summary(sim, result, params, run.flange))
         if args.json:
             print(dump_json(payload))
         else:

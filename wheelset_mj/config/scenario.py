@@ -54,48 +54,37 @@ MAX_INITIAL_LATERAL = 0.05  # [m] |v(0)|: beyond the flange and the contact's ra
 MAX_INITIAL_YAW = 0.1  # [rad] |psi(0)|: beyond this the small-yaw contact search fails
 
 
+# the scenario keys of the run itself: fields of the RunConfig a scenario holds
+RUN_KEYS = (
+    "speed", "duration", "initial_lateral", "initial_yaw", "creep_model", "kinematics", "dt",
+    "sample_rate", "flange", "fastsim_grid",
+)  # fmt: skip
+DEFAULT_SPEED = 30.0  # [m/s] of a scenario that names none
+
+
 @dataclass(frozen=True)
 class Scenario:
-    """A validated scenario (see the module docstring for the meaning and units of each key)."""
+    """A validated scenario (see the module docstring for the meaning and units of each key):
+    what surrounds the run (parameter set, vehicle, overrides, support, outputs) and the run
+    configuration it holds (``run``: the ``RUN_KEYS``)."""
 
     params: str | None = None
     vehicle: str | None = None
     set: tuple[str, ...] = ()
     support: str | None = None
-    speed: float = 30.0
-    duration: float = 2.0
-    initial_lateral: float = 0.0
-    initial_yaw: float = 0.0
-    creep_model: str = "linear"
-    kinematics: str = "exact"
-    dt: float | None = None
-    sample_rate: float = 1000.0
-    flange: bool = True
-    fastsim_grid: tuple[int, int] = (20, 20)
+    run: RunConfig = field(default_factory=lambda: RunConfig(speed=DEFAULT_SPEED))
     outputs: dict[str, str] = field(default_factory=dict)
 
-    def run_config(self) -> RunConfig:
-        """The run's settings as the shared record (``wheelset_mj.config.run``)."""
-        return RunConfig(
-            speed=self.speed,
-            duration=self.duration,
-            initial_lateral=self.initial_lateral,
-            initial_yaw=self.initial_yaw,
-            creep_model=self.creep_model,
-            kinematics=self.kinematics,
-            dt=self.dt,
-            sample_rate=self.sample_rate,
-            flange=self.flange,
-            fastsim_grid=self.fastsim_grid,
-        )
-
     def with_updates(self, **changes: Any) -> Scenario:
-        """A copy with the non-None ``changes`` applied and validated (CLI flags)."""
+        """A copy with the non-None ``changes`` applied and validated (CLI flags; a key of
+        ``RUN_KEYS`` changes the run configuration)."""
         kept = {k: v for k, v in changes.items() if v is not None}
-        return validate_scenario(replace(self, **kept))
+        run = {k: v for k, v in kept.items() if k in RUN_KEYS}
+        rest = {k: v for k, v in kept.items() if k not in RUN_KEYS}
+        return validate_scenario(replace(self, run=replace(self.run, **run), **rest))
 
 
-_KEYS = tuple(f.name for f in fields(Scenario))
+_KEYS = tuple(f.name for f in fields(Scenario) if f.name != "run") + RUN_KEYS
 _OUTPUT_KEYS = ("rrd", "csv")
 
 
@@ -143,13 +132,14 @@ def _choice(name: str, value: Any, valid: tuple[str, ...]) -> str:
 
 def validate_scenario(s: Scenario) -> Scenario:
     """Check every field's type and range; return the normalised scenario."""
-    grid = tuple(s.fastsim_grid)
+    r = s.run
+    grid = tuple(r.fastsim_grid)
     if len(grid) != 2 or not all(isinstance(g, int) and not isinstance(g, bool) for g in grid):
         raise ScenarioError(f"scenario key 'fastsim_grid' must be two integers, got {grid!r}")
     if not all(2 <= g <= 400 for g in grid):
         raise ScenarioError(f"scenario key 'fastsim_grid' entries must lie in [2, 400], got {grid}")
-    if not isinstance(s.flange, bool):
-        raise ScenarioError(f"scenario key 'flange' must be true or false, got {s.flange!r}")
+    if not isinstance(r.flange, bool):
+        raise ScenarioError(f"scenario key 'flange' must be true or false, got {r.flange!r}")
     for key in s.outputs:
         if key not in _OUTPUT_KEYS:
             raise ScenarioError(
@@ -160,17 +150,22 @@ def validate_scenario(s: Scenario) -> Scenario:
         s,
         set=tuple(str(x) for x in s.set),
         support=None if s.support is None else _choice("support", s.support, VALID_SUPPORTS),
-        speed=_number("speed", s.speed, positive=True),
-        duration=_number("duration", s.duration, positive=True, magnitude=MAX_DURATION),
-        initial_lateral=_number(
-            "initial_lateral", s.initial_lateral, magnitude=MAX_INITIAL_LATERAL
+        run=replace(
+            r,
+            speed=_number("speed", r.speed, positive=True),
+            duration=_number("duration", r.duration, positive=True, magnitude=MAX_DURATION),
+            initial_lateral=_number(
+                "initial_lateral", r.initial_lateral, magnitude=MAX_INITIAL_LATERAL
+            ),
+            initial_yaw=_number("initial_yaw", r.initial_yaw, magnitude=MAX_INITIAL_YAW),
+            creep_model=_choice("creep_model", r.creep_model, VALID_CREEP_MODELS),
+            kinematics=_choice("kinematics", r.kinematics, VALID_KINEMATICS),
+            dt=None if r.dt is None else _number("dt", r.dt, positive=True),
+            sample_rate=_number(
+                "sample_rate", r.sample_rate, positive=True, magnitude=MAX_SAMPLE_RATE
+            ),
+            fastsim_grid=(int(grid[0]), int(grid[1])),
         ),
-        initial_yaw=_number("initial_yaw", s.initial_yaw, magnitude=MAX_INITIAL_YAW),
-        creep_model=_choice("creep_model", s.creep_model, VALID_CREEP_MODELS),
-        kinematics=_choice("kinematics", s.kinematics, VALID_KINEMATICS),
-        dt=None if s.dt is None else _number("dt", s.dt, positive=True),
-        sample_rate=_number("sample_rate", s.sample_rate, positive=True, magnitude=MAX_SAMPLE_RATE),
-        fastsim_grid=(int(grid[0]), int(grid[1])),
         outputs={k: str(v) for k, v in s.outputs.items()},
     )
 
@@ -204,7 +199,9 @@ def scenario_from_dict(raw: dict[str, Any], base_dir: Path | None = None) -> Sce
     if values.get("params") is not None and base_dir is not None:
         path = Path(str(values["params"]))
         values["params"] = str(path if path.is_absolute() else (base_dir / path).resolve())
-    return validate_scenario(Scenario(**values))
+    run: dict[str, Any] = {"speed": DEFAULT_SPEED}
+    run.update((k, values.pop(k)) for k in RUN_KEYS if k in values)
+    return validate_scenario(Scenario(run=RunConfig(**run), **values))
 
 
 def load_scenario(path: str | Path) -> Scenario:

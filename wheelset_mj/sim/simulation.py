@@ -408,8 +408,9 @@ class Simulation:
         return "wheelset" if self.vehicle_data is None else self.vehicle_data.name
 
     @classmethod
-    def from_config(cls, params: Params, config: RunConfig) -> Simulation:
-        """The simulation of ``config`` (``wheelset_mj.config.run``) on ``params``."""
+    def from_config(cls, params: Params, config: RunConfig, **options: Any) -> Simulation:
+        """The simulation of ``config`` (``wheelset_mj.config.run``) on ``params``; ``options``:
+        further constructor arguments (``vehicle``, ``axle_motor``, ...)."""
         return cls(
             params,
             config.speed,
@@ -419,6 +420,7 @@ class Simulation:
             flange=config.flange,
             fastsim_grid=config.fastsim_grid,
             integrator=config.integrator,
+            **options,
         )
 
     def run_config(self, config: RunConfig, **options: Any) -> Result:

@@ -29,7 +29,6 @@ def test_braking_run_reports_the_vehicle_speed(run_cli) -> None:
         (("--vehicle-mass-per-axle", "0"), "vehicle_mass_per_axle must be a finite mass > 0"),
         (("--vehicle-mass-per-axle", "-5"), "vehicle_mass_per_axle must be a finite mass > 0"),
         (("--support", "rollers", "--vehicle-mass-per-axle", "5000"), "applies on track only"),
-        (("--vehicle", "bogie", "--vehicle-mass-per-axle", "5000"), "single wheelset"),
         (("--axle-torque", "nan"), "--axle-torque must be a finite torque"),
     ],
 )

@@ -85,7 +85,7 @@ def _group_key(spec: RunSpec, sim: Simulation, duration: float) -> tuple[Any, ..
     model = sim.model
     return (
         sim.dt,
-        spec.sample_rate,
+        spec.run.sample_rate,
         duration,
         model.nq,
         model.nv,
@@ -125,7 +125,7 @@ def _run_group(
     first = sims[0]
     dt = first.dt
     n_steps = max(1, round(duration / dt))
-    stride = max(1, round(1.0 / (specs[0].sample_rate * dt)))
+    stride = max(1, round(1.0 / (specs[0].run.sample_rate * dt)))
     n_samples = n_steps // stride + 1
     install_native()
     for spec, sim in zip(specs, sims, strict=True):

@@ -56,6 +56,7 @@ from wheelset_mj.analysis.hunting.runs import (
     RunOutcome,
     RunSpec,
     run_one,
+    sweep_run,
 )
 from wheelset_mj.analysis.hunting.sweep import (
     SweepPoint,
@@ -82,6 +83,7 @@ __all__ = [
     "RunInterrupted",
     "RunOutcome",
     "RunSpec",
+    "sweep_run",
     "SMALL_DISTURBANCE",
     "SweepInterrupted",
     "SweepPoint",

@@ -62,6 +62,8 @@ __all__ = [
     "repeat_unsettled",
     "run_one",
     "spec_key",
+    "sweep_run",
+    "RUN_FIELDS",
 ]
 
 SMALL_DISTURBANCE = 5.0e-4  # v0 [m] of the small branch
@@ -87,25 +89,32 @@ class RunInterrupted(KeyboardInterrupt):
     """A run was stopped by Ctrl-C (the simulation's status "interrupted")."""
 
 
+RUN_FIELDS = frozenset(f.name for f in dataclasses.fields(RunConfig))  # the run's own settings
+
+
+def sweep_run(speed: float, initial_lateral: float, **settings: Any) -> RunConfig:
+    """A sweep run's settings: a ``RunConfig`` at V = ``speed`` [m/s] from v0 =
+    ``initial_lateral`` [m] with the sweep's defaults (``DEFAULT_DURATION``, FASTSIM,
+    ``DEFAULT_SAMPLE_RATE``) under ``settings`` (further ``RunConfig`` fields)."""
+    base: dict[str, Any] = {
+        "duration": DEFAULT_DURATION, "creep_model": "fastsim", "sample_rate": DEFAULT_SAMPLE_RATE,
+    }  # fmt: skip
+    return RunConfig(speed=float(speed), initial_lateral=float(initial_lateral), **base | settings)
+
+
 @dataclass(frozen=True)
 class RunSpec:
-    """One independent run of a sweep (picklable; deterministic)."""
+    """One independent run of a sweep (picklable; deterministic): the run configuration it
+    holds (``run``: speed, duration, v0, creep law, kinematics, time step, sampling, flange),
+    the branch and how its settled oscillation is classified."""
 
     params: Params
-    speed: float  # V [m/s]
+    run: RunConfig  # the run's settings (``sweep_run`` gives the sweep's defaults)
     branch: Branch
-    initial_lateral: float  # v0 [m], y left
-    duration: float = DEFAULT_DURATION  # [s]
-    creep_model: str = "fastsim"
-    kinematics: str = "exact"
-    flange: bool = True
-    sample_rate: float = DEFAULT_SAMPLE_RATE  # [Hz]
     settle_fraction: float = DEFAULT_SETTLE_FRACTION  # [-] of duration discarded as transient
     windows: int = 4  # envelope windows after settling (classify_oscillation)
     relative_tolerance: float = 0.02  # [-] steady-envelope tolerance
     floor: float = 1.0e-5  # [m] below this the run has returned to centre
-    fastsim_grid: tuple[int, int] = (20, 20)
-    dt: float | None = None  # [s]; None: the simulation's safe default
     max_duration: float | None = None  # [s] longest repeat of an unsettled run (4 x duration)
     # the vehicle (wheelset_mj.vehicles); None: the single wheelset of ``params``. Not in the
     # repr: ``spec_key`` adds it only when given, so the single wheelset's keys are unchanged
@@ -115,19 +124,20 @@ class RunSpec:
     # when not the default
     measure: str = field(default=ABSOLUTE, repr=False)
 
-    def run_config(self) -> RunConfig:
-        """The run's settings as the shared record (``wheelset_mj.config.run``)."""
-        return RunConfig(
-            speed=self.speed,
-            duration=self.duration,
-            initial_lateral=self.initial_lateral,
-            creep_model=self.creep_model,
-            kinematics=self.kinematics,
-            dt=self.dt,
-            sample_rate=self.sample_rate,
-            flange=self.flange,
-            fastsim_grid=self.fastsim_grid,
-        )
+    @property
+    def speed(self) -> float:
+        """V [m/s] (``run.speed``)."""
+        return self.run.speed
+
+    @property
+    def initial_lateral(self) -> float:
+        """v0 [m] (``run.initial_lateral``)."""
+        return self.run.initial_lateral
+
+    @property
+    def duration(self) -> float:
+        """[s] (``run.duration``)."""
+        return self.run.duration
 
 
 @dataclass(frozen=True)
@@ -284,17 +294,11 @@ def simulation_of(spec: RunSpec) -> Simulation:
     """The simulation a spec runs (not yet reset to the spec's initial pose)."""
     from wheelset_mj.sim.simulation import Simulation
 
-    if spec.vehicle is None:
-        return Simulation.from_config(spec.params, spec.run_config())
-    c = spec.run_config()
-    return Simulation(
-        spec.params, c.speed, creep_model=c.creep_model, kinematics=c.kinematics, dt=c.dt,
-        flange=c.flange, fastsim_grid=c.fastsim_grid, vehicle=spec.vehicle,
-    )  # fmt: skip
+    return Simulation.from_config(spec.params, spec.run, vehicle=spec.vehicle)
 
 
 def _run_once(spec: RunSpec, duration: float) -> RunOutcome:
-    config = dataclasses.replace(spec.run_config(), duration=duration)
+    config = dataclasses.replace(spec.run, duration=duration)
     return classify_result(spec, simulation_of(spec).run_config(config), duration)
 
 
@@ -349,13 +353,33 @@ def spec_key(spec: RunSpec) -> str:
     """A stable identity of a spec (sha256 of its fields; the parameter set's ``source`` label
     left out; the vehicle's ``source`` too): equal keys <=> the same run, in this process or
     the next."""
-    bare = dataclasses.replace(spec, params=dataclasses.replace(spec.params, source=""))
-    text = repr(bare)
+    text = _key_text(dataclasses.replace(spec.params, source=""), spec)
     if spec.vehicle is not None:
         text += repr(dataclasses.replace(spec.vehicle, source=""))
     if spec.measure != ABSOLUTE:
         text += f"measure={spec.measure!r}"
     return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+def _key_text(params: Params, spec: RunSpec) -> str:
+    """The text ``spec_key`` hashes: the field-by-field repr a spec had when it listed the run's
+    settings itself (so results files written then resume now), the run's settings added
+    since (initial yaw, integrator) only when not their defaults."""
+    r = spec.run
+    text = (
+        f"RunSpec(params={params!r}, speed={r.speed!r}, branch={spec.branch!r}, "
+        f"initial_lateral={r.initial_lateral!r}, duration={r.duration!r}, "
+        f"creep_model={r.creep_model!r}, kinematics={r.kinematics!r}, flange={r.flange!r}, "
+        f"sample_rate={r.sample_rate!r}, settle_fraction={spec.settle_fraction!r}, "
+        f"windows={spec.windows!r}, relative_tolerance={spec.relative_tolerance!r}, "
+        f"floor={spec.floor!r}, fastsim_grid={r.fastsim_grid!r}, dt={r.dt!r}, "
+        f"max_duration={spec.max_duration!r})"
+    )
+    default = RunConfig(speed=r.speed)
+    for name in ("initial_yaw", "integrator"):
+        if getattr(r, name) != getattr(default, name):
+            text += f"{name}={getattr(r, name)!r}"
+    return text
 
 
 def _float_out(x: float) -> float | str:

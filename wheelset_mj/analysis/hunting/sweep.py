@@ -24,11 +24,13 @@ from wheelset_mj.analysis.hunting.parallel import SweepInterrupted, map_runs
 from wheelset_mj.analysis.hunting.results import ResultsFile
 from wheelset_mj.analysis.hunting.runs import (
     LARGE_DISTURBANCE_FACTOR,
+    RUN_FIELDS,
     SMALL_DISTURBANCE,
     Branch,
     RunOutcome,
     RunSpec,
     spec_key,
+    sweep_run,
 )
 from wheelset_mj.analysis.signals import OscillationKind
 from wheelset_mj.config.params import Params
@@ -117,23 +119,18 @@ def sweep_specs(
     **spec_options: Any,
 ) -> list[RunSpec]:
     """Two specs (small, large initial lateral v0 [m]) per speed [m/s]; ``large`` defaults to
-    1.5 x the flange clearance. ``spec_options``: further ``RunSpec`` fields."""
+    1.5 x the flange clearance. ``spec_options``: further fields of the run configuration
+    (``RunConfig``: duration, dt, ...) or of the ``RunSpec`` (vehicle, max_duration, ...)."""
     v_large = LARGE_DISTURBANCE_FACTOR * params.flange.clearance if large is None else large
+    settings = {k: v for k, v in spec_options.items() if k in RUN_FIELDS}
+    options = {k: v for k, v in spec_options.items() if k not in RUN_FIELDS}
     specs = []
     for v in speeds:
         for branch, v0 in ((Branch.SMALL, small), (Branch.LARGE, v_large)):
-            specs.append(
-                RunSpec(
-                    params=params,
-                    speed=float(v),
-                    branch=branch,
-                    initial_lateral=float(v0),
-                    creep_model=creep_model,
-                    kinematics=kinematics,
-                    flange=flange,
-                    **spec_options,
-                )
+            run = sweep_run(
+                v, v0, creep_model=creep_model, kinematics=kinematics, flange=flange, **settings
             )
+            specs.append(RunSpec(params=params, run=run, branch=branch, **options))
     return specs
 
 

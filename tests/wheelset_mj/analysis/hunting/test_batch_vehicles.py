@@ -4,12 +4,19 @@ and every verdict equal to the serial ``Simulation.run``, bit for bit."""
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 import pytest
 
 from wheelset_mj.analysis.hunting import batch
-from wheelset_mj.analysis.hunting.runs import Branch, RunSpec, run_one, simulation_of
+from wheelset_mj.analysis.hunting.runs import (
+    Branch,
+    RunSpec,
+    run_one,
+    simulation_of,
+    sweep_run,
+)
 from wheelset_mj.config.params import load_params
 from wheelset_mj.vehicles.data import load_vehicle
 
@@ -21,17 +28,22 @@ def _specs(vehicle: str, support: str) -> list[RunSpec]:
     params = load_params("cooperrider_bogie").with_support(support)
     v = load_vehicle(vehicle)
     base = RunSpec(
-        params, 50.0, Branch.SMALL, 5e-4, duration=1.0, max_duration=1.0, creep_model=LAW,
-        vehicle=v,
+        params, sweep_run(50.0, 5e-4, duration=1.0, creep_model=LAW), Branch.SMALL,
+        max_duration=1.0, vehicle=v,
     )  # fmt: skip
+
+    def at(speed: float, v0: float = 5e-4, **run: Any) -> RunSpec:
+        branch = Branch.SMALL if v0 == 5e-4 else Branch.LARGE
+        settings = dataclasses.replace(base.run, speed=speed, initial_lateral=v0, **run)
+        return dataclasses.replace(base, run=settings, branch=branch)
+
     return [
         base,
-        dataclasses.replace(base, speed=60.0),
-        dataclasses.replace(base, speed=60.0, branch=Branch.LARGE, initial_lateral=9e-3),
+        at(60.0),
+        at(60.0, 9e-3),
         # no flange far above V_c from 9 mm: the run derails within the second (a verdict)
-        dataclasses.replace(base, speed=UNSTABLE[vehicle], branch=Branch.LARGE,
-                            initial_lateral=9e-3, flange=False),
-    ]  # fmt: skip
+        at(UNSTABLE[vehicle], 9e-3, flange=False),
+    ]
 
 
 @pytest.mark.parametrize("vehicle", ["bogie", pytest.param("car", marks=pytest.mark.slow)])
@@ -46,7 +58,7 @@ def test_batch_samples_equal_the_serial_runs_bit_for_bit(vehicle: str, support: 
     batched = batch._simulate(specs, [s.duration for s in specs], threads=2)
     statuses = set()
     for spec, result in zip(specs, batched, strict=True):
-        serial = simulation_of(spec).run_config(spec.run_config())
+        serial = simulation_of(spec).run_config(spec.run)
         assert (result.status, result.message, result.steps) == (
             serial.status, serial.message, serial.steps,
         )  # fmt: skip

@@ -8,6 +8,7 @@ reference suspension; every speed is a multiple of the linear critical speed com
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 
@@ -134,7 +135,9 @@ def test_limit_cycle_stays_within_the_flange_bound(suspended):
     params, v_lin = suspended
     out = bif.run_one(
         bif.RunSpec(
-            params, 1.2 * v_lin, bif.Branch.SMALL, 5e-4, duration=6.0, creep_model="saturated"
+            params,
+            bif.sweep_run(1.2 * v_lin, 5e-4, duration=6.0, creep_model="saturated"),
+            bif.Branch.SMALL,
         )
     )
     assert out.kind is OscillationKind.LIMIT_CYCLE
@@ -149,19 +152,12 @@ def test_without_flange_a_growing_run_derails_and_with_it_is_bounded():
     params = reference_params().with_overrides(SOFT)
     v_lin, reason = bif.linear_critical_speed(params, "exact")
     assert v_lin is not None, reason
-    spec = bif.RunSpec(
-        params,
-        1.5 * v_lin,
-        bif.Branch.SMALL,
-        5e-4,
-        duration=6.0,
-        creep_model="saturated",
-        flange=False,
-    )
+    run = bif.sweep_run(1.5 * v_lin, 5e-4, duration=6.0, creep_model="saturated", flange=False)
+    spec = bif.RunSpec(params, run, bif.Branch.SMALL)
     free = bif.run_one(spec)
     assert free.status == RunStatus.DERAILED.value and free.hunting
     assert free.max_lateral > params.flange.derailment_displacement
-    flanged = bif.run_one(bif.RunSpec(**{**spec.__dict__, "flange": True}))
+    flanged = bif.run_one(dataclasses.replace(spec, run=dataclasses.replace(run, flange=True)))
     assert flanged.status == RunStatus.COMPLETED.value and flanged.hunting
     bound = bif.flange_amplitude_bound(params, flanged.max_lateral_speed, flanged.max_normal_sum)
     assert flanged.amplitude <= bound < params.flange.derailment_displacement
@@ -246,13 +242,13 @@ def test_batch_threads_give_the_outcomes_of_single_runs():
     """bifurcation --threads: runs stepped as mujoco.batch.Batch groups on 2 threads (one model
     per speed) classify exactly as the single runs (same samples, same verdicts)."""
     from wheelset_mj.analysis.hunting.batch import run_batch
-    from wheelset_mj.analysis.hunting.runs import Branch, RunSpec, run_one
+    from wheelset_mj.analysis.hunting.runs import Branch, RunSpec, run_one, sweep_run
 
     params = reference_params()
     specs = [
-        RunSpec(params, speed, Branch.SMALL, 5e-4, duration=1.0, max_duration=1.0)
+        RunSpec(params, sweep_run(speed, 5e-4, duration=1.0), Branch.SMALL, max_duration=1.0)
         for speed in (60.0, 75.0, 80.0)
-    ] + [RunSpec(params, 80.0, Branch.LARGE, 9e-3, duration=1.0, max_duration=1.0)]
+    ] + [RunSpec(params, sweep_run(80.0, 9e-3, duration=1.0), Branch.LARGE, max_duration=1.0)]
     batch = run_batch(specs, threads=2)
     for single, batched in zip([run_one(s) for s in specs], batch, strict=True):
         assert batched == single

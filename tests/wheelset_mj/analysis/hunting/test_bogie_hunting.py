@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pytest
 
-from wheelset_mj.analysis.hunting.runs import Branch, RunSpec, run_one
+from wheelset_mj.analysis.hunting.runs import Branch, RunSpec, run_one, sweep_run
 from wheelset_mj.analysis.hunting.sweep import subcritical_speeds, sweep_cases, sweep_specs
 from wheelset_mj.analysis.signals import OscillationKind, fit_damped_sine
 from wheelset_mj.analysis.stability.any_model import critical_speed, hunting_eigen
@@ -110,10 +110,8 @@ def test_bifurcation_command_vehicle_bogie_json(capsys, cooperrider, tmp_path):
     assert payload["vehicle"] == "bogie" and payload["creep_model"] == "vermeulen-johnson"
     assert payload["kinematics"] == "exact" and payload["linear_method"] == "any-model"
     top = payload["points"][-1]
-    spec = RunSpec(
-        params, 60.0, Branch.SMALL, 5.0e-4, duration=8.0, creep_model=LAW, kinematics="exact",
-        vehicle=bogie,
-    )  # fmt: skip
+    run = sweep_run(60.0, 5.0e-4, duration=8.0, creep_model=LAW, kinematics="exact")
+    spec = RunSpec(params, run, Branch.SMALL, vehicle=bogie)
     direct = run_one(spec)  # --duration defaults to 8 s
     assert top["small"]["amplitude"] == direct.amplitude
     assert top["small"]["frequency"] == direct.frequency

@@ -22,6 +22,7 @@ from wheelset_mj.analysis.hunting.runs import (
     RunSpec,
     classify_samples,
     repeat_unsettled,
+    sweep_run,
 )
 from wheelset_mj.analysis.signals import OscillationKind
 from wheelset_mj.config.params import reference_params
@@ -40,7 +41,7 @@ def _samples() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _spec() -> RunSpec:
-    return RunSpec(reference_params(), 50.0, Branch.LARGE, 5e-3, duration=DURATION)
+    return RunSpec(reference_params(), sweep_run(50.0, 5e-3, duration=DURATION), Branch.LARGE)
 
 
 def test_a_steady_sine_is_a_limit_cycle_with_its_amplitude_frequency_and_speed() -> None:
@@ -95,7 +96,10 @@ def test_a_vehicle_is_classified_by_its_leading_wheelset_as_a_wheelset_run() -> 
 
 
 def test_unsettled_verdicts_are_repeated_twice_as_long_up_to_the_longest() -> None:
-    spec = dataclasses.replace(_spec(), duration=1.0, max_duration=4.0)
+    base = _spec()
+    spec = dataclasses.replace(
+        base, run=dataclasses.replace(base.run, duration=1.0), max_duration=4.0
+    )
     asked: list[float] = []
 
     def run_once(duration: float) -> RunOutcome:
