@@ -14,7 +14,10 @@ the sampled state by stepping with ``mjSTAGE_VEL``), the same limits.
 Any vehicle runs so (``RunSpec.vehicle``): its samples are kept from the batch's rows of
 ``xpos``, ``xmat``, ``qvel`` and the block's userdata region by the vehicle's own
 ``sim.vehicle_run.VehicleRun.keep`` and checked by its limits (``within_limits``, then
-``check`` on the row's ``MjData`` for the message), as ``Simulation.run`` does.
+``check`` on the row's ``MjData`` for the message), as ``Simulation.run`` does. A driven rig's
+rollers are sampled on the row's ``MjData`` (``DrivenRig.record``: roller speeds and motor
+torques), and a run whose torques can make a wheel slide (driven rig, axle motor) gets the
+sliding check after the limits, as in ``Simulation.run``.
 """
 
 from __future__ import annotations
@@ -28,7 +31,13 @@ import mujoco
 import numpy as np
 from mujoco.batch import Batch
 
-from contact_plugin import N_WHEEL_OUTPUTS, RECORD_START, USERDATA_PER_PAIR, install_native
+from contact_plugin import (
+    N_WHEEL_OUTPUTS,
+    RECORD_START,
+    USERDATA_PER_PAIR,
+    install_native,
+    pair_records,
+)
 from wheelset_mj.analysis.hunting.runs import (
     UNSETTLED,
     RunOutcome,
@@ -42,6 +51,7 @@ from wheelset_mj.sim.limits import RUNAWAY_ROLL, RUNAWAY_VELOCITY, RUNAWAY_VERTI
 from wheelset_mj.sim.result import Result, RunStatus
 from wheelset_mj.sim.samples import SampleBuffers
 from wheelset_mj.sim.simulation import Simulation
+from wheelset_mj.sim.sliding import check_sliding
 from wheelset_mj.sim.vehicle_series import VehicleSamples
 
 __all__ = ["batch_map", "run_batch"]
@@ -99,10 +109,6 @@ def _group_key(spec: RunSpec, sim: Simulation, duration: float) -> tuple[Any, ..
 
 def _simulate(specs: Sequence[RunSpec], durations: Sequence[float], threads: int) -> list[Result]:
     sims = [simulation_of(spec) for spec in specs]
-    if any(sim.rig is not None for sim in sims):
-        raise ScenarioError(
-            "--threads runs ideal supports only; a driven [rig] runs with --jobs (processes)"
-        )
     groups: dict[tuple[Any, ...], list[int]] = {}
     for k, (spec, sim) in enumerate(zip(specs, sims, strict=True)):
         groups.setdefault(_group_key(spec, sim, durations[k]), []).append(k)
@@ -155,6 +161,8 @@ def _run_group(
         if sim.fleet is None:
             d = sim.data
             _keep(sim, 0, d.time, d.qpos, d.qvel, d.userdata, record_cols)
+            if sim.rig is not None:
+                sim.rig.record(0, d)
         else:
             sim._record(0)
     start = time.perf_counter()
@@ -174,7 +182,11 @@ def _run_group(
             bad = ids[~_within_limits(qpos, qvel, derail[ids])]
         else:
             bad = _keep_vehicles(sims, ids, index, now, poses, qpos, qvel, ud, derail)
+        bad = list(bad) + _driven(sims, ids, index, batch, set(int(k) for k in bad), verdicts)
         for k in bad:
+            if verdicts[k][0] is RunStatus.SLIDING:
+                active[k] = False
+                continue
             data = batch.get_data(int(k))
             fleet = sims[k].fleet
             verdict = (
@@ -192,10 +204,44 @@ def _run_group(
             )
             active[k] = False
     wall = (time.perf_counter() - start) / n
-    return [
-        sim._result(0, int(kept[k]), verdicts[k][0], verdicts[k][1], int(steps[k]), wall)
-        for k, sim in enumerate(sims)
-    ]
+    results = []
+    for k, sim in enumerate(sims):
+        result = sim._result(0, int(kept[k]), verdicts[k][0], verdicts[k][1], int(steps[k]), wall)
+        if sim.rig is not None:  # roller_speed, roller_torque, as Simulation.run gives them
+            result.metadata.update(sim.rig.series(0, int(kept[k])))
+        results.append(result)
+    return results
+
+
+def _driven(
+    sims: Sequence[Simulation],
+    ids: np.ndarray,
+    index: int,
+    batch: Batch,
+    beyond: set[int],
+    verdicts: list[tuple[RunStatus, str]],
+) -> list[int]:
+    """The rollers' samples of every driven rig of ``ids`` (``DrivenRig.record`` on the row's
+    ``MjData``) and the sliding check of runs whose torques can make a wheel slide (a driven
+    rig, an axle motor; ``sim.sliding``), after the limits as in ``Simulation.run``: the ids
+    that slide, their verdict set."""
+    sliding = []
+    for k in ids.tolist():
+        sim = sims[k]
+        if sim.rig is None and not sim._check_sliding:
+            continue
+        data = batch.get_data(int(k))
+        if sim.rig is not None:
+            sim.rig.record(index, data)
+        if k in beyond or not sim._check_sliding:
+            continue
+        labels = ("right", "left") if sim.fleet is None else sim.fleet.labels
+        records = pair_records(data, sim.n_pairs)
+        verdict = check_sliding(records, float(data.time), labels)
+        if verdict is not None:
+            verdicts[k] = verdict
+            sliding.append(k)
+    return sliding
 
 
 def _keep(

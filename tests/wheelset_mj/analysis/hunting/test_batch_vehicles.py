@@ -24,8 +24,18 @@ LAW = "vermeulen-johnson"
 UNSTABLE = {"bogie": 90.0, "car": 230.0}  # [m/s] well above each one's V_c (54.6, 170.6)
 
 
+DRIVEN = [
+    "rig.drive=independent", "rig.roller_inertia=500", "rig.motor_inertia=50",
+    "rig.speed_kp=5e3", "rig.speed_ki=1e5", "rig.torque_limit=2e4",
+]  # fmt: skip
+
+
 def _specs(vehicle: str, support: str) -> list[RunSpec]:
-    params = load_params("cooperrider_bogie").with_support(support)
+    params = load_params("cooperrider_bogie")
+    if support == "driven":  # one driven roller pair per wheelset, a PI loop per roller
+        params = params.with_support("rollers").with_overrides(DRIVEN)
+    else:
+        params = params.with_support(support)
     v = load_vehicle(vehicle)
     base = RunSpec(
         params, sweep_run(50.0, 5e-4, duration=1.0, creep_model=LAW), Branch.SMALL,
@@ -41,19 +51,19 @@ def _specs(vehicle: str, support: str) -> list[RunSpec]:
         base,
         at(60.0),
         at(60.0, 9e-3),
-        # no flange far above V_c from 9 mm: the run derails within the second (a verdict)
+        # no flange far above V_c from 9 mm: the run stops within the second (a verdict)
         at(UNSTABLE[vehicle], 9e-3, flange=False),
     ]
 
 
 @pytest.mark.parametrize("vehicle", ["bogie", pytest.param("car", marks=pytest.mark.slow)])
-@pytest.mark.parametrize("support", ["track", "rollers"])
+@pytest.mark.parametrize("support", ["track", "rollers", "driven"])
 def test_batch_samples_equal_the_serial_runs_bit_for_bit(vehicle: str, support: str) -> None:
-    """Four runs of one vehicle (speeds 50, 60, 60 m/s and one far above V_c without flange,
-    which derails) stepped as
-    one Batch on 2 threads: every body series and every contact record of every sample is
-    the serial run's, bit for bit, with the same status, message and steps; the outcomes
-    classify the same."""
+    """Track, ideal and driven rollers: four runs of one vehicle (50, 60, 60 m/s and one far
+    above V_c without flange, which stops early: derailed, or diverged on the driven rig)
+    stepped as one Batch on 2 threads: every body series, every contact record and (driven)
+    every roller's speed and torque of every sample is the serial run's, bit for bit, with
+    the same status, message and steps; the outcomes classify the same."""
     specs = _specs(vehicle, support)
     batched = batch._simulate(specs, [s.duration for s in specs], threads=2)
     statuses = set()
@@ -69,6 +79,28 @@ def test_batch_samples_equal_the_serial_runs_bit_for_bit(vehicle: str, support: 
         for name, values in serial.wheels.items():
             assert np.array_equal(result.wheels[name], values), name
         assert result.wheel_labels == serial.wheel_labels
+        for name in ("roller_speed", "roller_torque"):  # a driven rig's series
+            assert (name in result.metadata) == (support == "driven")
+            if name in serial.metadata:
+                assert np.array_equal(result.metadata[name], serial.metadata[name]), name
         statuses.add(result.status.value)
-    assert statuses == {"completed", "derailed"}
+    assert "completed" in statuses and statuses & {"derailed", "diverged"}
     assert batch.run_batch(specs, threads=2) == [run_one(s) for s in specs]
+
+
+def test_the_single_wheelset_on_a_driven_rig_batches_bit_for_bit() -> None:
+    """The shipped driven rig (``paper_dicone_driven``): two speeds in one Batch equal their
+    serial runs, the rollers' speed and torque series included."""
+    params = load_params("paper_dicone_driven")
+    specs = [
+        RunSpec(params, sweep_run(v, 1e-3, duration=0.5), Branch.SMALL, max_duration=0.5)
+        for v in (40.0, 60.0)
+    ]
+    batched = batch._simulate(specs, [s.duration for s in specs], threads=2)
+    for spec, result in zip(specs, batched, strict=True):
+        serial = simulation_of(spec).run_config(spec.run)
+        assert result.status is serial.status
+        for name, values in serial.pose.items():
+            assert np.array_equal(result.pose[name], values), name
+        for name in ("roller_speed", "roller_torque"):
+            assert np.array_equal(result.metadata[name], serial.metadata[name]), name
