@@ -1,10 +1,10 @@
 """The settings of one simulation run, shared by scenarios, sweeps and ``Simulation``.
 
 A ``RunConfig`` is what a run needs beyond the parameter set: the speed, the creep law and
-kinematics, the time step and sampling, and the initial disturbance. ``Scenario.run_config``
-and ``RunSpec.run_config`` give theirs; ``Simulation.from_config(params, config)`` builds the
-simulation and ``Simulation.run_config(config)`` runs it, so every entry point passes the same
-record.
+kinematics, the time step and sampling, and the initial disturbance. A scenario and a sweep run
+HOLD one (``Scenario.run``, ``RunSpec.run``; frozen, changed only by ``dataclasses.replace``);
+``Simulation.from_config(params, config)`` builds the simulation and
+``Simulation.run_config(config)`` runs it, so every entry point passes the same record.
 """
 
 from __future__ import annotations
