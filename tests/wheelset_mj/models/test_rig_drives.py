@@ -49,9 +49,11 @@ def test_ideal_rig_and_idle_axle_motor_reproduce_todays_runs(path: Path) -> None
     runs = []
     for params, motor in ((base, False), (base.with_overrides(["rig.drive=ideal"]), False),
                           (base, True)):  # fmt: skip
-        sim = Simulation(params, speed=sc.speed, creep_model=sc.creep_model, axle_motor=motor)
+        sim = Simulation(
+            params, speed=sc.run.speed, creep_model=sc.run.creep_model, axle_motor=motor
+        )
         assert sim.rig is None
-        runs.append(sim.run(min(sc.duration, 0.3), initial_lateral=sc.initial_lateral))
+        runs.append(sim.run(min(sc.run.duration, 0.3), initial_lateral=sc.run.initial_lateral))
     for other in runs[1:]:
         assert other.status is runs[0].status
         for name in runs[0].pose:
