@@ -57,7 +57,9 @@ def _specs(vehicle: str, support: str) -> list[RunSpec]:
 
 
 @pytest.mark.parametrize("vehicle", ["bogie", pytest.param("car", marks=pytest.mark.slow)])
-@pytest.mark.parametrize("support", ["track", "rollers", "driven"])
+@pytest.mark.parametrize(
+    "support", ["track", "rollers", pytest.param("driven", marks=pytest.mark.slow)]
+)
 def test_batch_samples_equal_the_serial_runs_bit_for_bit(vehicle: str, support: str) -> None:
     """Track, ideal and driven rollers: four runs of one vehicle (50, 60, 60 m/s and one far
     above V_c without flange, which stops early: derailed, or diverged on the driven rig)
