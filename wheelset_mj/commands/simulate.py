@@ -95,7 +95,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         "--axle-torque",
         type=float,
         metavar="NM",
-        help="torque on the wheelset's axle about +y [N m] (> 0 traction, < 0 braking)",
+        help="torque on every wheelset's axle about +y [N m] (> 0 traction, < 0 braking)",
     )
     p.add_argument(
         "--irregularity",
@@ -163,7 +163,7 @@ def _irregularity(scenario: Scenario) -> Any:
         return None
     from wheelset_mj.track.source import irregularity_from_text
 
-    reach = scenario.irregularity_start + scenario.speed * scenario.duration
+    reach = scenario.irregularity_start + scenario.run.speed * scenario.run.duration
     return irregularity_from_text(scenario.irregularity, scenario.seed, reach)
 
 
@@ -359,15 +359,12 @@ def _check_axle_torque(torque: float, params: Any, creep_model: Any) -> None:
 
 
 def _set_axle_torque(sim: Any, torque: float) -> None:
-    """The axle motor's torque [N m] (``models.rig.AXLE_MOTOR``), held for the whole run."""
-    import mujoco
-
-    from wheelset_mj.models.rig import AXLE_MOTOR
-
+    """Every axle motor's torque [N m] (``Simulation.axle_motors``: one per wheelset), held
+    for the whole run."""
     if not math.isfinite(torque):
         raise ScenarioError(f"--axle-torque must be a finite torque [N m], got {torque!r}")
-    index = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_ACTUATOR, AXLE_MOTOR)
-    sim.data.ctrl[index] = float(torque)
+    for index in sim.axle_motors:
+        sim.data.ctrl[index] = float(torque)
 
 
 def roller_summary(metadata: dict[str, Any]) -> dict[str, float]:
@@ -431,16 +428,11 @@ def run(args: argparse.Namespace) -> int:
 
 def _refuse_for_vehicles(args: argparse.Namespace) -> None:
     """Options a vehicle of several bodies does not take yet, refused in one line."""
-    for flag, given in (
-        ("--vehicle-mass-per-axle", args.vehicle_mass_per_axle is not None),
-        ("--axle-torque", args.axle_torque is not None),
-        ("--serve", args.serve),
-    ):
-        if given:
-            raise ScenarioError(
-                f"{flag} is not available for --vehicle {args.vehicle} yet; remove it (it "
-                "works for the single wheelset, --vehicle wheelset)"
-            )
+    if args.serve:
+        raise ScenarioError(
+            f"--serve is not available for --vehicle {args.vehicle} yet; remove it (it "
+            "works for the single wheelset, --vehicle wheelset)"
+        )
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -471,17 +463,13 @@ def _run(args: argparse.Namespace) -> int:
         params = params.with_overrides(overrides)
     if scenario.support is not None:
         params = params.with_support(scenario.support)
+    run = scenario.run  # the one run configuration, from the file and the flags
     if args.axle_torque is not None:
-        _check_axle_torque(args.axle_torque, params, scenario.creep_model)
+        _check_axle_torque(args.axle_torque, params, run.creep_model)
     motion = _curve_motion(params, scenario, vehicle is not None)
-    sim = Simulation(
+    sim = Simulation.from_config(
         params,
-        speed=scenario.speed,
-        creep_model=scenario.creep_model,
-        kinematics=scenario.kinematics,
-        dt=scenario.dt,
-        flange=scenario.flange,
-        fastsim_grid=scenario.fastsim_grid,
+        run,
         axle_motor=args.axle_torque is not None,
         vehicle_mass=args.vehicle_mass_per_axle,
         polach=POLACH_SETS[args.polach_set],
@@ -512,13 +500,10 @@ def _run(args: argparse.Namespace) -> int:
             observers.append(recorder)
         if scenario.curve:
             observers.append(_curve_observer(sim, scenario.curve))
-        progress, close_progress = _progress_bar(scenario.duration)
+        progress, close_progress = _progress_bar(run.duration)
         try:
-            result = sim.run(
-                scenario.duration,
-                initial_lateral=scenario.initial_lateral,
-                initial_yaw=scenario.initial_yaw,
-                sample_rate=scenario.sample_rate,
+            result = sim.run_config(
+                run,
                 observers=tuple(observers),
                 progress=progress,
                 keep_samples=not args.stream,
@@ -526,7 +511,7 @@ def _run(args: argparse.Namespace) -> int:
         finally:
             close_progress()
         payload = versioned(summary(result, paths), result, params)
-        payload.update(_indices_summary(sim, result, params, scenario.flange))
+        payload.update(_indices_summary(sim, result, params, run.flange))
         if args.json:
             print(dump_json(payload))
         else:
@@ -562,7 +547,7 @@ def _curve_motion(params: Any, scenario: Scenario, vehicle: bool) -> Any:
     if not scenario.curve or params.support.kind is SupportKind.ROLLERS:
         return None
     start = float(scenario.curve.get("start_distance", 0.0))
-    return alignment_motion(alignment_from_table(scenario.curve), scenario.speed, start)
+    return alignment_motion(alignment_from_table(scenario.curve), scenario.run.speed, start)
 
 
 def _curve_observer(sim: Any, table: dict[str, Any]) -> Any:
