@@ -62,6 +62,8 @@ def test_sweep_keys_are_those_of_results_files_written_before() -> None:
     )  # fmt: skip
     assert spec_key(small) == "e23dce30bce5bbae03e9a7702f5ea2b1"
     assert spec_key(varied) == "8782e41fea6dc400b16966e623e2662d"
-    assert spec_key(bogie) == "8946fb34e3225631ef99ff90e4abcc89"
+    # the Cooperrider set and bogie are the benchmark's now (docs/ERRATA.md): runs of the former
+    # values must not resume as if they were these
+    assert spec_key(bogie) != "8946fb34e3225631ef99ff90e4abcc89"
     yawed = dataclasses.replace(small, run=dataclasses.replace(small.run, initial_yaw=1e-3))
     assert spec_key(yawed) != spec_key(small)

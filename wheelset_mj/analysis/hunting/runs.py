@@ -361,13 +361,25 @@ def spec_key(spec: RunSpec) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
+# parameter-set fields added after results files were first written: left out of the key at
+# their defaults, so a set that does not use them keeps the key it had (its files resume)
+LATER_PARAM_FIELDS: tuple[tuple[str, float], ...] = (
+    ("creep_coefficient_longitudinal", 0.0),
+    ("creep_coefficient_lateral", 0.0),
+)
+
+
 def _key_text(params: Params, spec: RunSpec) -> str:
     """The text ``spec_key`` hashes: the field-by-field repr a spec had when it listed the run's
     settings itself (so results files written then resume now), the run's settings added
-    since (initial yaw, integrator) only when not their defaults."""
+    since (initial yaw, integrator) and the parameter set's ``LATER_PARAM_FIELDS`` only when
+    not their defaults."""
     r = spec.run
+    described = repr(params)
+    for name, unused in LATER_PARAM_FIELDS:
+        described = described.replace(f", {name}={unused!r}", "")
     text = (
-        f"RunSpec(params={params!r}, speed={r.speed!r}, branch={spec.branch!r}, "
+        f"RunSpec(params={described}, speed={r.speed!r}, branch={spec.branch!r}, "
         f"initial_lateral={r.initial_lateral!r}, duration={r.duration!r}, "
         f"creep_model={r.creep_model!r}, kinematics={r.kinematics!r}, flange={r.flange!r}, "
         f"sample_rate={r.sample_rate!r}, settle_fraction={spec.settle_fraction!r}, "
