@@ -108,6 +108,7 @@ def analyse_profiles(
     progress: Callable[[int, int], None] | None = None,
     results: ResultsFile | None = None,
     threads: int | None = None,
+    integrator: str = "implicitfast",
 ) -> BifurcationResult:
     """``hunting.analyse`` for a profile set on ``params.support.kind`` (module docstring):
     the sweep over ``speeds`` [m/s] (small branch and the large one from the flange) or the
@@ -136,5 +137,6 @@ def analyse_profiles(
         threads=threads,
         large=start,
         linear=(linear.speed, linear.reason),
+        integrator=integrator,
     )
     return dataclasses.replace(result, kinematics="profiles", flange_clearance=clearance)

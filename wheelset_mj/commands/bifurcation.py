@@ -41,7 +41,7 @@ from wheelset_mj.commands.common import (
     dump_json,
     vehicle_params_from_args,
 )
-from wheelset_mj.config.scenario import VALID_KINEMATICS
+from wheelset_mj.config.scenario import VALID_INTEGRATORS, VALID_KINEMATICS
 from wheelset_mj.errors import ScenarioError
 from wheelset_mj.sim import signals
 
@@ -66,6 +66,14 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         choices=[m.value for m in CreepModel],
         default="fastsim",
         help="creep law (default: fastsim)",
+    )
+    p.add_argument(
+        "--integrator",
+        choices=VALID_INTEGRATORS,
+        default="implicitfast",
+        help="MuJoCo's integrator of the sweep's runs (default: implicitfast; rk4 removes the "
+        "O(dt) bias that puts the simulated critical speed 0.4-0.6 %% above the linear one, at "
+        "about 1.6 x the cost)",
     )
     p.add_argument(
         "--speeds",
@@ -196,6 +204,7 @@ def run(args: argparse.Namespace) -> int:
         "scheduler": args.scheduler,
         "threads": args.threads,
         "duration": args.duration,
+        "integrator": args.integrator,
         "rate": args.ramp_rate,
         "progress": progress,
         "results": results,

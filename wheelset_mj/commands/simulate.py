@@ -18,6 +18,7 @@ from wheelset_mj.commands.exit_codes import EXIT_CODES_HELP
 from wheelset_mj.config.params import load_params
 from wheelset_mj.config.scenario import (
     VALID_CREEP_MODELS,
+    VALID_INTEGRATORS,
     VALID_KINEMATICS,
     Scenario,
     load_scenario,
@@ -66,6 +67,12 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--kinematics", choices=VALID_KINEMATICS)
     p.add_argument("--dt", type=float, help="time step [s] (default: a safe fraction of the limit)")
+    p.add_argument(
+        "--integrator",
+        choices=VALID_INTEGRATORS,
+        help="MuJoCo's integrator (default: implicitfast; rk4 removes the O(dt) bias of growth "
+        "rates near the critical speed at about 1.6 x the cost)",
+    )
     p.add_argument("--no-flange", action="store_true", help="switch flange contact off")
     p.add_argument("--out", metavar="RUN.rrd", help="write a rerun recording")
     p.add_argument(
@@ -147,6 +154,7 @@ def resolve_scenario(args: argparse.Namespace) -> Scenario:
         creep_model=args.creep_model,
         kinematics=args.kinematics,
         dt=args.dt,
+        integrator=args.integrator,
         flange=False if args.no_flange else None,
         outputs=outputs,
         irregularity=args.irregularity,

@@ -14,6 +14,7 @@ A scenario holds what a run needs beyond the parameter set (all keys optional)::
     creep_model = "linear"                        # "linear" | "fastsim" | "saturated"
     kinematics = "exact"                          # "exact" | "paper"
     dt = 0.0005                                   # time step [s]; omitted: a safe default
+    integrator = "implicitfast"                   # MuJoCo's: "implicitfast" | "rk4" | ...
     sample_rate = 1000.0                          # samples per second kept in the Result [Hz]
     flange = true                                 # flange contact on/off
     fastsim_grid = [20, 20]                       # FASTSIM elements (x, y)
@@ -69,6 +70,9 @@ from wheelset_mj.errors import ScenarioError
 VALID_CREEP_MODELS = tuple(m.value for m in CreepModel if m is not CreepModel.VERMEULEN_JOHNSON)
 VALID_KINEMATICS = tuple(g.value for g in GeometryModel)
 VALID_SUPPORTS = tuple(k.value for k in SupportKind)
+# MuJoCo's integrators by name: wheelset_mj.sim.timestep.Integrator's values (a test holds them
+# equal; the config layer does not import the simulation's)
+VALID_INTEGRATORS = ("implicitfast", "euler", "implicit", "rk4")
 MAX_DURATION = 1.0e5  # [s] about 28 h of simulated time: far beyond any hunting study
 MAX_SAMPLE_RATE = 1.0e6  # [Hz] beyond this samples are finer than any stable time step
 MAX_INITIAL_LATERAL = 0.05  # [m] |v(0)|: beyond the flange and the contact's range
@@ -78,7 +82,7 @@ MAX_INITIAL_YAW = 0.1  # [rad] |psi(0)|: beyond this the small-yaw contact searc
 # the scenario keys of the run itself: fields of the RunConfig a scenario holds
 RUN_KEYS = (
     "speed", "duration", "initial_lateral", "initial_yaw", "creep_model", "kinematics", "dt",
-    "sample_rate", "flange", "fastsim_grid",
+    "sample_rate", "flange", "fastsim_grid", "integrator",
 )  # fmt: skip
 DEFAULT_SPEED = 30.0  # [m/s] of a scenario that names none
 
@@ -220,6 +224,7 @@ def validate_scenario(s: Scenario) -> Scenario:
             creep_model=_choice("creep_model", r.creep_model, VALID_CREEP_MODELS),
             kinematics=_choice("kinematics", r.kinematics, VALID_KINEMATICS),
             dt=None if r.dt is None else _number("dt", r.dt, positive=True),
+            integrator=_choice("integrator", r.integrator, VALID_INTEGRATORS),
             sample_rate=_number(
                 "sample_rate", r.sample_rate, positive=True, magnitude=MAX_SAMPLE_RATE
             ),

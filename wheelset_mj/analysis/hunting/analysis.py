@@ -153,6 +153,7 @@ def analyse(
     linear: tuple[float | None, str] | None = None,
     vehicle: VehicleData | None = None,
     dt: float | None = None,
+    integrator: str = "implicitfast",
 ) -> BifurcationResult:
     """Sweep or ramp over ``speeds`` [m/s] on ``params.support.kind``, with the linear critical
     speed for reference. The ramp runs from max(speeds) down to min(speeds). ``results``: the
@@ -161,7 +162,9 @@ def analyse(
     ``linear``: the linear critical speed [m/s] (None if none) and its reason, found otherwise
     (None: ``critical.linear_critical_speed`` of ``kinematics``, the single wheelset's).
     ``vehicle``: the vehicle swept or ramped (``RunSpec.vehicle``; None: the single wheelset;
-    with ``linear`` given); ``dt``: the runs' time step [s] (None: the default)."""
+    with ``linear`` given); ``dt``: the runs' time step [s] (None: the default);
+    ``integrator``: MuJoCo's integrator of the sweep's runs (``rk4``: no O(dt) bias of the
+    growth near the critical speed, ``wheelset_mj.analysis.hunting.driven_critical``)."""
     meth = method if isinstance(method, Method) else parse_method(method)
     grid = speed_grid(speeds)
     if vehicle is not None and linear is None:
@@ -173,6 +176,8 @@ def analyse(
     options: dict[str, Any] = {} if vehicle is None else {"vehicle": vehicle}
     if dt is not None:
         options["dt"] = dt
+    if integrator != "implicitfast":  # the default stays out of the runs' keys
+        options["integrator"] = integrator
     ramp_result = None
     ramp_points: tuple[tuple[float, float, float | None], ...] = ()
     if meth is Method.SWEEP:
