@@ -159,7 +159,8 @@ def test_secondary_lateral_spring_is_a_tendon_with_the_roll_lever(bogie_set):
 
 @pytest.mark.slow
 def test_stability_command_vehicle_bogie(capsys):
-    """``stability --vehicle bogie --json``: the JSON's critical_speed is the any-model one."""
+    """``stability --vehicle bogie --json``: the JSON's critical_speed is the any-model one
+    with the command's default kinematics (exact), within 1 % of the benchmark's Hopf point."""
     import json
 
     from wheelset_mj.cli import main
@@ -167,7 +168,7 @@ def test_stability_command_vehicle_bogie(capsys):
     assert main(["stability", "--vehicle", "bogie", "--speeds", "60:80:10", "--json"]) == 0
     payload = json.loads(capsys.readouterr().out)
     params, bogie = load_params("cooperrider_bogie"), load_vehicle("bogie")
-    crit = am.critical_speed(linear_factory(params, bogie, "paper"), [60.0, 70.0, 80.0])
+    crit = am.critical_speed(linear_factory(params, bogie, "exact"), [60.0, 70.0, 80.0])
     assert payload["vehicle"] == "bogie"
     assert payload["critical_speed"] == pytest.approx(crit.speed, rel=1e-6)
     assert payload["critical_speed"] == pytest.approx(HASSARD_HOPF, rel=1e-2)

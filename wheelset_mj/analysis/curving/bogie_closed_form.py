@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from contact_plugin import nominal_contact
+from wheelset_mj.analysis.curving.closed_form import creep_in_use
 from wheelset_mj.analysis.stability.closed_form import (
     Kinematics,
     closed_form_model,
@@ -59,7 +59,9 @@ class BogieCurving:
 
 def _frame_stiffness(vehicle: VehicleData, frame: str) -> np.ndarray:
     """3 x 3 stiffness of (y_f, psi_f, phi_f) from the frame's joint springs and the springs
-    between the world and the frame (their stretch linear in q at the attachment point)."""
+    between the world and the frame (their stretch linear in q at the attachment point); an
+    element between the frame and a wheelset (the benchmark bogie's primary roll elements) is
+    refused in one line."""
     k = np.zeros((3, 3))
     body = next(b for b in vehicle.bodies if b.name == frame)
     index = {"lateral": 0, "yaw": 1, "roll": 2}
@@ -71,6 +73,12 @@ def _frame_stiffness(vehicle: VehicleData, frame: str) -> np.ndarray:
             )
         k[index[joint.name], index[joint.name]] += joint.stiffness
     for spring in vehicle.springs:
+        if "world" not in spring.bodies:
+            raise ParameterError(
+                f"quasi_static_bogie: element '{spring.name}' between "
+                f"{' and '.join(spring.bodies)} is not in this closed form (it has the primary "
+                "springs of the parameter set and the frame's springs to the world only)"
+            )
         if set(spring.bodies) != {"world", frame}:
             continue
         xa, ya, za = spring.at
@@ -117,7 +125,7 @@ def quasi_static_bogie(
         ),
     )
     coeffs = linear_coefficients(free, Kinematics.EXACT)
-    creep = nominal_contact(free)[1]
+    creep = creep_in_use(free)
     model = closed_form_model(free, coeffs, creep)
     k_c = model.stiffness
     k = curve.curvature

@@ -26,7 +26,6 @@ in a left-hand curve.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,7 +39,25 @@ from wheelset_mj.analysis.stability.closed_form import (
 from wheelset_mj.config.params import Params
 from wheelset_mj.track.steady_curve import SteadyCurve
 
-__all__ = ["WheelsetCurving", "pure_rolling_offset", "quasi_static_wheelset"]
+__all__ = ["WheelsetCurving", "creep_in_use", "pure_rolling_offset", "quasi_static_wheelset"]
+
+
+def creep_in_use(params: Params) -> CreepCoefficients:
+    """The linear creep coefficients the simulation's linear law uses for ``params``: Kalker's
+    at the nominal patch, or the set's prescribed f11, f22 (``material.creep_coefficient_*``,
+    the Cooperrider benchmark's) with no spin coefficients (f23 = f33 = 0), as the kernel's
+    ``_prescribed_creep_nb``."""
+    creep = nominal_contact(params)[1]
+    m = params.material
+    if not m.prescribed_creep:
+        return creep
+    return dataclasses.replace(
+        creep,
+        f11=m.creep_coefficient_longitudinal,
+        f22=m.creep_coefficient_lateral,
+        f23=0.0,
+        f33=0.0,
+    )
 
 
 def pure_rolling_offset(params: Params, radius: float) -> float:
@@ -93,7 +110,7 @@ def quasi_static_wheelset(
         params, load=dataclasses.replace(params.load, gravity=g_n, extra_axle_load=extra)
     )
     coeffs = linear_coefficients(loaded, kinematics)
-    creep = nominal_contact(loaded)[1]
+    creep = creep_in_use(loaded)
     model = closed_form_model(loaded, coeffs, creep)
     k = curve.curvature
     c_yaw = model.creep_damping[:, 1].copy()
@@ -126,19 +143,3 @@ def quasi_static_wheelset(
         body_force=body_force,
         creep=creep,
     )
-
-
-def free_wheelset_check(params: Params, radius: float) -> float:
-    """Relative difference of the suspension-free linear steady state's offset from the
-    pure-rolling line at ``radius`` [m] and balanced cant (a diagnostic for docs/CURVES.md)."""
-    free = dataclasses.replace(
-        params,
-        suspension=dataclasses.replace(
-            params.suspension, lateral_stiffness=0.0, longitudinal_stiffness=0.0
-        ),
-    )
-    speed = 20.0
-    cant = min(0.2, 1.5 * math.sin(math.atan(speed**2 / (9.81 * radius))))
-    curve = SteadyCurve(radius, cant, math.sqrt(9.81 * radius * math.tan(math.asin(cant / 1.5))))
-    q = quasi_static_wheelset(free, curve)
-    return abs(q.lateral) / pure_rolling_offset(params, radius) - 1.0

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import mujoco
 import numpy as np
 import pytest
@@ -17,6 +19,13 @@ from wheelset_mj.sim.simulation import Simulation
 from wheelset_mj.track.steady_curve import SteadyCurve
 from wheelset_mj.vehicles.data import load_vehicle
 
+# The Cooperrider bogie as it was before the benchmark's set: a frame on two wheelsets with the
+# parameter set's primary springs, the structure Boocock's closed form has (the benchmark
+# bogie adds primary roll elements between frame and wheelsets, which it has not)
+DATA = Path(__file__).resolve().parents[3] / "data"
+BEFORE_PARAMS = DATA / "cooperrider_bogie_before_benchmark.toml"
+BEFORE_BOGIE = DATA / "bogie_before_benchmark.toml"
+
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
@@ -27,8 +36,8 @@ def test_bogie_on_the_rig_against_the_closed_form(
 ) -> None:
     """The Cooperrider bogie on a rig (roller pairs not yawed) emulating a curve with 110 mm
     cant: frame and wheelset offsets within 2 % of the largest, yaws within 2 % of b / R."""
-    vehicle = load_vehicle("bogie")
-    params = rig_params(load_params("cooperrider_bogie"), roller)
+    vehicle = load_vehicle(BEFORE_BOGIE)
+    params = rig_params(load_params(BEFORE_PARAMS), roller)
     curve = SteadyCurve.from_cant_deficiency(radius, 0.11, deficiency)
     reference = quasi_static_bogie(
         params, vehicle, curve, support_yaw=False, spin=False, normal_gravity=9.81
@@ -66,8 +75,8 @@ def test_bogie_on_curved_track_against_the_closed_form(radius: float, deficiency
     from wheelset_mj.analysis.curving.quantities import curving_quantities
     from wheelset_mj.sim.curve import curve_motion
 
-    vehicle = load_vehicle("bogie")
-    params = load_params("cooperrider_bogie")
+    vehicle = load_vehicle(BEFORE_BOGIE)
+    params = load_params(BEFORE_PARAMS)
     curve = SteadyCurve.from_cant_deficiency(radius, 0.11, deficiency)
     reference = quasi_static_bogie(params, vehicle, curve)
     sim = Simulation(params, curve.speed, vehicle=vehicle, support_motion=curve_motion(curve))
@@ -98,8 +107,8 @@ def test_bogie_on_curved_track_against_the_closed_form(radius: float, deficiency
 def test_bogie_on_track_steers_towards_radial() -> None:
     """On track the closed form's angles of attack lie between the rigid bogie's -+b/R and
     radial (0): the leading wheelset's nose outwards, the trailing one's inwards."""
-    vehicle = load_vehicle("bogie")
-    params = load_params("cooperrider_bogie")
+    vehicle = load_vehicle(BEFORE_BOGIE)
+    params = load_params(BEFORE_PARAMS)
     curve = SteadyCurve.from_cant_deficiency(1600.0, 0.11, 0.0)
     q = quasi_static_bogie(params, vehicle, curve)
     radial = 1.074 / 1600.0
@@ -109,6 +118,16 @@ def test_bogie_on_track_steers_towards_radial() -> None:
 def test_bogie_closed_form_refuses_other_vehicles() -> None:
     with pytest.raises(ParameterError) as info:
         quasi_static_bogie(
-            load_params("cooperrider_bogie"), load_vehicle("car"), SteadyCurve(1600.0, 0.1, 30.0)
+            load_params(BEFORE_PARAMS), load_vehicle("car"), SteadyCurve(1600.0, 0.1, 30.0)
+        )
+    assert "\n" not in str(info.value)
+
+
+def test_bogie_closed_form_refuses_elements_it_does_not_model() -> None:
+    """The benchmark bogie's primary roll elements (frame to wheelset) are refused in one
+    line, not left out without a word."""
+    with pytest.raises(ParameterError, match="primary/roll/axle1") as info:
+        quasi_static_bogie(
+            load_params("cooperrider_bogie"), load_vehicle("bogie"), SteadyCurve(1600.0, 0.1, 30.0)
         )
     assert "\n" not in str(info.value)

@@ -6,6 +6,7 @@ stability below the Hopf speed (a small disturbance decays while the flange limi
 reached, persists); bad input is a one-line error."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -133,31 +134,43 @@ def test_bifurcation_command_vehicle_bogie_json(capsys, cooperrider, tmp_path):
 
 
 @pytest.mark.slow
-def test_ramp_critical_speed_agrees_with_the_sweep(capsys, cooperrider, tmp_path, monkeypatch):
-    """``bifurcation --vehicle bogie``: the sweep (``--threads 2``, the Batch stepper) brackets
-    the nonlinear critical speed in (55, 56] m/s; the ramp (``--method ramp``, 60 -> 40 m/s)
-    loses the limit cycle below it, later the faster it ramps (the slow passage through the
-    Hopf point delays the decay; measured 43.25 m/s at 5 km/h per s, 46.61 at 2.5). The
-    delay scales as the square root of the rate (the decay exponent integrates a growth rate
-    linear in V - V_c over a time (V_c - V) / rate: ln(threshold) ~ (V_c - V)^2 / rate), so
-    the two ramps extrapolate to rate 0 as V* = (sqrt 2 V_2.5 - V_5) / (sqrt 2 - 1), within
-    2 % of the sweep's bracket (measured 54.73 m/s, -0.5 % of its lower end)."""
+def test_ramp_critical_speed_agrees_with_the_sweep(capsys, tmp_path, monkeypatch):
+    """``bifurcation --vehicle FILE --params FILE`` on the Cooperrider bogie as it was before
+    the benchmark's set (``tests/data/*_before_benchmark.toml``: a supercritical Hopf point,
+    where the ramp has a limit cycle to lose; the benchmark's bogie loses stability hard, its
+    flange cycle reaching below the Hopf speed): the sweep (``--threads 2``, the Batch
+    stepper) brackets the nonlinear critical speed in (55, 56] m/s; the ramp (``--method
+    ramp``, 60 -> 40 m/s) loses the limit cycle below it, later the faster it ramps (the slow
+    passage through the Hopf point delays the decay; measured 43.25 m/s at 5 km/h per s,
+    46.61 at 2.5). The delay scales as the square root of the rate (the decay exponent
+    integrates a growth rate linear in V - V_c over a time (V_c - V) / rate: ln(threshold) ~
+    (V_c - V)^2 / rate), so the two ramps extrapolate to rate 0 as V* = (sqrt 2 V_2.5 - V_5)
+    / (sqrt 2 - 1), within 2 % of the sweep's bracket (measured 54.73 m/s, -0.5 % of its lower
+    end)."""
     from wheelset_mj.analysis.hunting.ramp import ramp
     from wheelset_mj.cli import main
+    from wheelset_mj.vehicles.data import load_vehicle as load_vehicle_file
 
+    data = Path(__file__).resolve().parents[3] / "data"
+    before_params = data / "cooperrider_bogie_before_benchmark.toml"
+    before_bogie = data / "bogie_before_benchmark.toml"
     monkeypatch.chdir(tmp_path)  # the sweep's results file
-    params, bogie = cooperrider
-    base = ["bifurcation", "--vehicle", "bogie", "--creep-model", LAW, "--json"]
+    params, bogie = load_params(before_params), load_vehicle_file(before_bogie)
+    base = [
+        "bifurcation", "--vehicle", str(before_bogie), "--params", str(before_params),
+        "--creep-model", LAW, "--json",
+    ]  # fmt: skip
     assert main([*base, "--speeds", "55:56:1", "--threads", "2"]) == 0
     sweep = json.loads(capsys.readouterr().out)
     low, high = sweep["nonlinear_critical_bracket"]
     assert (low, high) == (55.0, 56.0)
     assert main([*base, "--speeds", "40:60:5", "--method", "ramp"]) == 0
     fast = json.loads(capsys.readouterr().out)
-    assert fast["method"] == "ramp" and fast["vehicle"] == "bogie"
+    assert fast["method"] == "ramp" and fast["vehicle"] == "bogie"  # the file's vehicle name
     v_fast = fast["nonlinear_critical_speed"]
-    v_slow = ramp(params, 60.0, 40.0, LAW, "exact", rate=2.5 / 3.6, vehicle=bogie).critical.speed
-    assert v_slow is not None
+    slow = ramp(params, 60.0, 40.0, LAW, "exact", rate=2.5 / 3.6, vehicle=bogie)
+    v_slow = slow.critical.speed
+    assert v_slow is not None, (slow.critical, slow.status)
     assert v_fast < v_slow < low
     extrapolated = (np.sqrt(2.0) * v_slow - v_fast) / (np.sqrt(2.0) - 1.0)
     assert extrapolated == pytest.approx(low, rel=0.02)

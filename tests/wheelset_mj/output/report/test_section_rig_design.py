@@ -35,7 +35,8 @@ def test_the_record_holds_report_data(record: RigDesignSectionRecord) -> None:
     np.testing.assert_equal([c.to_dict() for c in record.comparisons], data["scaled_rig_table"])
     np.testing.assert_equal(record.design.to_dict(), data["rig_design"])
     keys = {(c.strategy.key, c.kinematics) for c in record.comparisons}
-    assert keys == {(s, k) for s in ("dlr", "mmu", "inrets") for k in Kinematics}
+    closed_forms = (Kinematics.PAPER, Kinematics.EXACT)  # knife-edge has no closed form
+    assert keys == {(s, k) for s in ("dlr", "mmu", "inrets") for k in closed_forms}
 
 
 def test_creepage_factors_follow_their_closed_forms(record: RigDesignSectionRecord) -> None:

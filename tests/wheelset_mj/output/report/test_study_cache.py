@@ -87,5 +87,5 @@ def test_a_rerun_with_nothing_changed_reuses_every_study(compare_run, study_para
     first = compare_run.report
     again = make_report(study_params, compare_run.out_dir, record=False)
     assert again.sections[1:] == first.sections[1:]  # the title holds the time of writing
-    assert len(again.reused) == len(again.sections) - 1  # every study; the title is not one
+    assert len(again.reused) == len(again.sections) - 2  # every study (not the title, summary)
     assert first.reused == []

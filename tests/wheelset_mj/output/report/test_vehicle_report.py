@@ -45,24 +45,25 @@ def test_the_report_names_the_vehicle_and_has_its_four_sections(
 def test_every_wheel_carries_its_share_of_the_weight(
     bogie_report: tuple[Path, vr.VehicleReportRecord],
 ) -> None:
-    """Each of the four wheels within 0.1 % of (wheelset weight + applied load) / 2 (the normal
-    force is along the inclined contact normal: measured -0.074 %)."""
+    """Each of the four wheels carries (wheelset weight + applied load) / 2: the normal force,
+    along the contact normal inclined by the cone angle, times cos(gamma0) within 0.1 % of the
+    share (the benchmark's knife-edge set: gamma0 = atan 0.05, N exceeds the share by 0.125 %)."""
     _, record = bogie_report
+    gamma0 = load_params("cooperrider_bogie").wheelset.cone_angle
     assert len(record.statics) == 4
-    assert all(abs(w.deviation) < 1e-3 for w in record.statics)
+    assert all(abs(w.normal * math.cos(gamma0) / w.share - 1.0) < 1e-3 for w in record.statics)
 
 
 @pytest.mark.slow
 def test_linear_and_nonlinear_critical_speeds_agree(
     bogie_report: tuple[Path, vr.VehicleReportRecord],
 ) -> None:
-    """The bogie's exact track V_c is the vehicle section's 54.0634 m/s (within 0.1 %); on the
-    rigs it is lower and tends to the track's as r_r grows; the sweep's nonlinear bracket on
-    track holds the linear V_c (a supercritical Hopf point with the linear law: no limit
-    cycle below it)."""
+    """The bogie's exact track V_c is the bogie section's 68.351 m/s (the benchmark bogie with
+    exact kinematics, within 0.1 %); on the rigs it is lower and tends to the track's as r_r
+    grows; the sweep's nonlinear bracket on track holds the linear V_c."""
     _, record = bogie_report
     track = record.case("exact", math.inf).speed
-    assert track == pytest.approx(54.0634, rel=1e-3)
+    assert track == pytest.approx(68.351, rel=1e-3)
     ratios = [record.ratio("exact", r) for r in vr.RADII]
     assert all(q is not None and q < 1.0 for q in ratios)
     assert ratios == sorted(ratios)  # type: ignore[type-var]
