@@ -423,24 +423,12 @@ def check_output_path(path: Path, option: str, force: bool) -> Path:
 def run(args: argparse.Namespace) -> int:
     """Run the scenario, write the requested outputs as it goes, print the summary; the exit
     code says how the run ended (``EXIT_CODES_HELP``)."""
-    from wheelset_mj.commands.common import is_general_vehicle
 
     if args.scenario and getattr(args, "vehicle", "wheelset") == "wheelset":
         scenario_vehicle = load_scenario(args.scenario).vehicle  # --vehicle wins over the file
         if scenario_vehicle is not None:
             args.vehicle = scenario_vehicle
-    if is_general_vehicle(args):
-        _refuse_for_vehicles(args)
     return _run(args)
-
-
-def _refuse_for_vehicles(args: argparse.Namespace) -> None:
-    """Options a vehicle of several bodies does not take yet, refused in one line."""
-    if args.serve:
-        raise ScenarioError(
-            f"--serve is not available for --vehicle {args.vehicle} yet; remove it (it "
-            "works for the single wheelset, --vehicle wheelset)"
-        )
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -584,7 +572,7 @@ def _recorder(sim: Any, path: Path, serve: bool) -> Any:
         return Recorder(path, serve=serve)
     from wheelset_mj.output.recorder.vehicle import VehicleRecorder
 
-    return VehicleRecorder(path)
+    return VehicleRecorder(path, serve=serve)
 
 
 def _progress_bar(duration: float) -> tuple[Any, Any]:

@@ -57,13 +57,9 @@ def test_simulate_car_with_stream_keeps_every_csv_row(
     assert full.read_bytes() == streamed.read_bytes()
 
 
-def test_vehicle_options_not_yet_supported_are_one_line(
+def test_an_unknown_vehicle_is_one_line(
     run_cli: Callable[[Sequence[str]], object], tmp_path: Path
 ) -> None:
-    code, _, err = run_cli(  # type: ignore[misc]
-        ["simulate", "--vehicle", "car", "--serve", "--out", tmp_path / "car.rrd"]
-    )
-    assert code == 2 and err.count("\n") == 1 and "--serve" in err
     code, _, err = run_cli(["simulate", "--vehicle", "no_such_car"])  # type: ignore[misc]
     assert code == 2 and err.count("\n") == 1 and "neither a shipped vehicle" in err
 

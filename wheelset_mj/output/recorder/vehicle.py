@@ -27,6 +27,9 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import time
+import weakref
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -34,7 +37,9 @@ import numpy as np
 import rerun as rr
 
 from contact_plugin import SupportKind, WheelOut
+from wheelset_mj.output.recorder import viewer
 from wheelset_mj.output.recorder.entities import CHUNK_SAMPLES, FORCE_SCALE, TIMELINE
+from wheelset_mj.sim import signals
 from wheelset_mj.sim.result import WHEEL_SERIES
 from wheelset_mj.sim.vehicle_series import BODY_CHANNELS, SIDES
 
@@ -56,9 +61,18 @@ TO_Y = [-math.sin(0.25 * math.pi), 0.0, 0.0, math.cos(0.25 * math.pi)]  # z -> y
 class VehicleRecorder:
     """Records a vehicle's run into ``path`` (module docstring)."""
 
-    def __init__(self, path: str | Path, chunk: int = CHUNK_SAMPLES) -> None:
+    def __init__(
+        self, path: str | Path, chunk: int = CHUNK_SAMPLES, serve: bool = False, web_port: int = 0
+    ) -> None:
+        """``serve``: also host the recording for the web viewer on 127.0.0.1 (``viewer_url``;
+        the servers stay up after the run until ``wait_for_viewer`` or ``close``), as the
+        single wheelset's ``Recorder``."""
         self.path = Path(path)
         self.chunk = int(chunk)
+        self.serve = bool(serve)
+        self.web_port = int(web_port)
+        self.viewer_url: str | None = None
+        self._viewer: subprocess.Popen[bytes] | None = None
         self._rec: rr.RecordingStream | None = None
         self._rows: dict[str, list[Any]] = {}
 
@@ -72,9 +86,18 @@ class VehicleRecorder:
         assert sim.fleet is not None, "VehicleRecorder records a vehicle of several bodies"
         self.path.parent.mkdir(parents=True, exist_ok=True)
         rec = rr.RecordingStream("wheelset_mj_vehicle", send_properties=False)
-        rec.set_sinks(rr.FileSink(self.path))
+        sinks: list[Any] = [rr.FileSink(self.path)]
+        grpc = None
+        if self.serve:
+            port = viewer.free_port()
+            sinks.append(rr.GrpcServerSink(bind_ip=viewer.LOCALHOST, port=port))
+            grpc = viewer.grpc_url(port)
+        rec.set_sinks(*sinks)
         rec.set_log_time_enabled(False)
         self._rec = rec
+        if grpc is not None:
+            self._viewer, self.viewer_url = viewer.start_web_viewer(grpc, self.web_port)
+            weakref.finalize(self, viewer.stop_process, self._viewer)  # never left behind
         self._rows = {"time": [], "xpos": [], "xquat": [], "poses": [], "wheels": [], "mocap": []}
         built = sim.fleet.built
         rec.log("scene", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
@@ -128,14 +151,30 @@ class VehicleRecorder:
         self._flush(sim)
         status = {"status": result.status.value, "message": result.message}
         self.recording.log("metadata/status", rr.TextDocument(json.dumps(status)), static=True)
-        self.close()
+        if self.serve:
+            self.recording.flush()  # the file is complete; the servers stay up
+        else:
+            self.close()
 
     def close(self) -> None:
-        """Flush and close the file (idempotent)."""
+        """Flush and close the file, stop the servers and the viewer (idempotent)."""
         if self._rec is not None:
             self._rec.flush()
             self._rec.disconnect()
             self._rec = None
+        if self._viewer is not None:
+            viewer.stop_process(self._viewer)
+            self._viewer = None
+
+    def wait_for_viewer(self, poll: float = 0.5) -> None:
+        """With ``serve``: keep serving after the run until Ctrl-C, then ``close()``."""
+        try:
+            while self._viewer is not None and self._viewer.poll() is None:
+                time.sleep(poll)
+        except KeyboardInterrupt:
+            signals.consume()  # the stop signal ended the serving, as documented
+        finally:
+            self.close()
 
     def _flush(self, sim: Simulation) -> None:
         rows = self._rows

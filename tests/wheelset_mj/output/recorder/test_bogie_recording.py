@@ -4,6 +4,7 @@ bit for bit, the rollers turn at -V / r_r, contact points and forces on every wh
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
@@ -14,6 +15,7 @@ from wheelset_mj.config.params import load_params
 from wheelset_mj.output.recorder.entities import TIMELINE
 from wheelset_mj.output.recorder.vehicle import VehicleRecorder
 from wheelset_mj.sim.simulation import Simulation
+from wheelset_mj.vehicles.data import load_vehicle
 
 
 def _chunks(path):
@@ -117,6 +119,29 @@ def test_simulate_vehicle_writes_the_recording(tmp_path, capsys, vehicle):
     chunks = _chunks(out)
     for name in payload["wheelsets"]:
         assert f"/scene/vehicle/{name}" in chunks and f"/scene/rollers/{name}" in chunks
-    assert main([*argv, "--out", str(out), "--force", "--serve"]) == 2
-    err = capsys.readouterr().err.strip()
-    assert "--serve" in err and "\n" not in err
+
+
+def test_a_vehicle_recording_can_be_served_on_loopback(tmp_path: Path) -> None:
+    """``VehicleRecorder(serve=True)`` (``simulate --vehicle ... --out --serve``): the web
+    viewer listens on 127.0.0.1, the file is complete when the run ends while the servers
+    stay up, and ``close()`` stops the viewer process."""
+    from wheelset_mj.output.recorder.viewer import rerun_binary
+
+    if not rerun_binary().is_file():
+        pytest.skip("the rerun viewer binary (rerun_cli) is absent")
+    params, bogie = load_params("cooperrider_bogie"), load_vehicle("bogie")
+    path = tmp_path / "served.rrd"
+    recorder = VehicleRecorder(path, chunk=16, serve=True)
+    sim = Simulation(params, 40.0, vehicle=bogie)
+    result = sim.run(0.05, initial_lateral=1e-3, observers=(recorder,))
+    try:
+        assert result.status.value == "completed"
+        assert recorder.viewer_url is not None
+        assert recorder.viewer_url.startswith("http://127.0.0.1:")
+        process = recorder._viewer
+        assert process is not None and process.poll() is None  # serving after the run
+        chunks = _chunks(path)
+        assert "/scene/vehicle/axle1" in chunks and "/metadata/status" in chunks
+    finally:
+        recorder.close()
+    assert process.poll() is not None, "the web viewer process is still running after close()"
