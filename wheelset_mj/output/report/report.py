@@ -2,8 +2,8 @@
 
 Everything the project can say about how far the roller rig lies, on one parameter set, written
 to ``DIR/report.md`` with its figures (PNG) and recordings (.rrd): the paper's results
-(sections 1-6) and the tool's (7-13: real profiles, driven rollers linear and nonlinear, creep
-laws against the exact theory, the bogie, scaled rigs, the full car; each in its own
+(sections 1-6) and the tool's (7-14: real profiles, driven rollers linear and nonlinear, creep
+laws against the exact theory, the bogie, scaled rigs, the full car, curves; each in its own
 ``section_*`` module). Three
 stages, one module each: the computed record (``record``: the numbers), the figures
 (``wheelset_mj.output.figures``) and the rendered sections (``sections``: markdown). Every
@@ -24,6 +24,7 @@ from wheelset_mj.config.params import Params
 from wheelset_mj.output import figures
 from wheelset_mj.output.figures_bogie_section import plot_bogie_section
 from wheelset_mj.output.figures_creep_laws import plot_creep_laws
+from wheelset_mj.output.figures_curves import plot_curves
 from wheelset_mj.output.figures_driven import plot_driven
 from wheelset_mj.output.figures_rig_section import plot_rig_design_section
 from wheelset_mj.output.figures_vehicles import plot_vehicles
@@ -31,6 +32,7 @@ from wheelset_mj.output.report import record as rc
 from wheelset_mj.output.report import (
     section_bogie,
     section_creep_laws,
+    section_curves,
     section_driven,
     section_driven_nonlinear,
     section_profiles,
@@ -110,6 +112,14 @@ EXTRA_SECTIONS = (
         plot_vehicles,
         section_vehicles.FIGURE,
         "vehicles.png",
+    ),
+    ExtraSection(
+        "curves on track and their emulation on a rig",
+        section_curves.compute,
+        section_curves.render,
+        plot_curves,
+        section_curves.FIGURE,
+        "curves.png",
     ),
 )
 

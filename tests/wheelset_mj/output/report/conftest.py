@@ -30,6 +30,7 @@ from wheelset_mj.output.report import report as report_module
 from wheelset_mj.output.report import (
     section_bogie,
     section_creep_laws,
+    section_curves,
     section_driven,
     section_profiles,
     section_rig_design,
@@ -63,6 +64,7 @@ STUDIES = frozenset(
         "bogie_study",
         "rig_design_study",
         "vehicles_study",
+        "curves_study",
         "section_studies",
         "compare_run",
     }
@@ -132,6 +134,12 @@ def vehicles_study() -> Study:
 
 
 @pytest.fixture(scope="session")
+def curves_study() -> Study:
+    """Section 14, curves on track and their emulation on a rig."""
+    return _study(section_curves.compute)
+
+
+@pytest.fixture(scope="session")
 def section_studies(
     profiles_study: Study,
     driven_study: Study,
@@ -139,6 +147,7 @@ def section_studies(
     bogie_study: Study,
     rig_design_study: Study,
     vehicles_study: Study,
+    curves_study: Study,
 ) -> dict[str, Study]:
     """The studies by the name of their ``report.EXTRA_SECTIONS`` entry (the nonlinear
     driven-rollers section has no study here: only the report computes it)."""
@@ -149,6 +158,7 @@ def section_studies(
         section_bogie.compute: bogie_study,
         section_rig_design.compute: rig_design_study,
         section_vehicles.compute: vehicles_study,
+        section_curves.compute: curves_study,
     }
     extras = report_module.EXTRA_SECTIONS
     return {x.name: modules[x.compute] for x in extras if x.compute in modules}

@@ -40,10 +40,10 @@ def test_report_sections_figures_and_numbers(compare_run, study_params):
 
 
 def test_compare_command_prints_where_it_wrote(compare_run):
-    """Exit code 0, the report's path on stdout, the progress of all 13 steps on stderr."""
+    """Exit code 0, the report's path on stdout, the progress of all 14 steps on stderr."""
     code, out, err = compare_run.cli
     assert code == 0, err
-    last = "compare: [13/13] the full car on track and on an eight-roller rig"
+    last = "compare: [14/14] curves on track and their emulation on a rig"
     assert "report.md" in out and last in err
 
 

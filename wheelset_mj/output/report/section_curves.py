@@ -1,0 +1,235 @@
+"""Report section: curves on track against a rig's emulation of them.
+
+For the single wheelset of the report's parameter set: the steady state (``analysis.curving.
+study.curve_study``: a settling run, then Newton on the MuJoCo model) in DYTSI's curve case
+(``CASES``: 1600 m with 110 mm cant) and in a 600 m curve with 100 mm cant, both at
+``DEFICIENCY`` = 100 mm cant deficiency, on track and emulated on the rig (a roller speed
+difference 2 a0 / R, the cant deficiency's lateral load; ``wheelset_mj.sim.curve``) with the
+set's rollers ``RIG_RADIUS`` and with rollers of ``LIMIT_RADIUS`` (the limit r_r -> infinity,
+where only the emulation itself differs from the track); the emulation error against the radius
+(``RADII``) and against one roller's surface-speed error (``SPEED_ERRORS``, on the limit rig,
+1600 m). The error of a quantity is its largest difference over the wheels relative to the
+track's largest magnitude (``study.emulation_error``). Then the Cooperrider bogie (its own set)
+at 1600 m on track and on its 0.6 m rig with the roller pairs yawed by b / R, and the car at
+balanced cant (its file has no roll restraint for a cant deficiency).
+
+``compute`` returns the typed record; ``render`` formats it and computes nothing. SI units in
+the record; mm, mrad and kN in the tables.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from wheelset_mj.analysis.curving.study import (
+    CurveResult,
+    curve_study,
+    emulation_error,
+    rig_params,
+)
+from wheelset_mj.config.params import Params, load_params
+from wheelset_mj.errors import WheelsetError
+from wheelset_mj.track.steady_curve import SteadyCurve
+
+__all__ = ["FIGURE", "CurvesSectionRecord", "EmulationRow", "compute", "render"]
+
+FIGURE = "curves"  # key of the section's figure in ``render``'s figure_names
+CASES = ((1600.0, 0.11), (600.0, 0.10))  # (radius [m], cant [m]): DYTSI's case, a tight one
+DEFICIENCY = 0.10  # cant deficiency [m]
+RIG_RADIUS = 0.9  # the wheelset's rig [m] (a typical full-scale rig)
+LIMIT_RADIUS = 1.0e4  # rollers standing in for r_r -> infinity [m]
+RADII = (300.0, 600.0, 1600.0, 3000.0)  # the error against the radius [m] (cant 100 mm)
+SPEED_ERRORS = (1.0e-4, 5.0e-4, 1.0e-3, 5.0e-3)  # one roller's relative surface-speed error
+SHOWN = ("creepage_x", "creepage_y", "spin", "tx", "ty", "q", "lateral", "angle_of_attack")
+VEHICLE_SET = "cooperrider_bogie"
+BOGIE_RIG = 0.6  # the bogie's rig [m]
+
+
+@dataclass(frozen=True)
+class EmulationRow:
+    """One rig against the track in one curve: the errors by quantity (``study.COMPARED``,
+    lateral, angle of attack) [-], or why there is none."""
+
+    label: str
+    radius: float  # [m]
+    roller_radius: float  # [m]
+    speed_error: float  # [-]
+    errors: dict[str, float] | None
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class CurvesSectionRecord:
+    """Everything the section shows (module docstring)."""
+
+    params_name: str
+    cases: tuple[CurveResult, ...]  # the wheelset on track, one per ``CASES``
+    case_rows: tuple[EmulationRow, ...]  # the rigs against each case
+    radius_rows: tuple[EmulationRow, ...]
+    speed_rows: tuple[EmulationRow, ...]
+    bogie_track: CurveResult | None
+    bogie_rig: EmulationRow | None
+    car_track: CurveResult | None
+    car_reason: str
+
+
+def _row(
+    label: str,
+    params: Params,
+    curve: SteadyCurve,
+    track: CurveResult,
+    roller: float,
+    speed_error: float = 0.0,
+    vehicle: object = None,
+) -> EmulationRow:
+    try:
+        rig = curve_study(
+            rig_params(params, roller), curve, vehicle, speed_error=speed_error,
+            check_rollers=roller < 10.0,
+        )  # fmt: skip
+    except WheelsetError as exc:
+        return EmulationRow(label, curve.radius, roller, speed_error, None, str(exc))
+    return EmulationRow(label, curve.radius, roller, speed_error, emulation_error(track, rig))
+
+
+def compute(params: Params, progress: Callable[[str], None] | None = None) -> CurvesSectionRecord:
+    """The section's studies (module docstring); ``progress`` gets one line per curve."""
+
+    def say(text: str) -> None:
+        if progress is not None:
+            progress(f"curves: {text}")
+
+    cases, case_rows = [], []
+    for radius, cant in CASES:
+        say(f"the wheelset in {radius:g} m, {cant * 1e3:g} mm cant")
+        curve = SteadyCurve.from_cant_deficiency(radius, cant, DEFICIENCY)
+        track = curve_study(params, curve)
+        cases.append(track)
+        for roller in (RIG_RADIUS, LIMIT_RADIUS):
+            label = f"{radius:g} m, r_r {roller:g} m"
+            case_rows.append(_row(label, params, curve, track, roller))
+    radius_rows = []
+    for radius in RADII:
+        say(f"the emulation error at {radius:g} m")
+        curve = SteadyCurve.from_cant_deficiency(radius, 0.10, DEFICIENCY)
+        try:
+            track = curve_study(params, curve)
+        except WheelsetError as exc:
+            radius_rows.append(EmulationRow(f"{radius:g} m", radius, 0.0, 0.0, None, str(exc)))
+            continue
+        for roller in (RIG_RADIUS, LIMIT_RADIUS):
+            label = f"{radius:g} m, r_r {roller:g} m"
+            radius_rows.append(_row(label, params, curve, track, roller))
+    say("the emulation error against a roller's speed error")
+    curve = SteadyCurve.from_cant_deficiency(1600.0, 0.11, DEFICIENCY)
+    track = cases[0]
+    speed_rows = tuple(
+        _row(f"{100.0 * e:g} %", params, curve, track, LIMIT_RADIUS, speed_error=e)
+        for e in SPEED_ERRORS
+    )
+    say("the bogie and the car")
+    from wheelset_mj.vehicles.data import load_vehicle
+
+    vehicle_params = load_params(VEHICLE_SET)
+    bogie = load_vehicle("bogie")
+    bogie_track = curve_study(vehicle_params, curve, bogie)
+    bogie_rig = _row(
+        f"bogie, r_r {BOGIE_RIG:g} m, pairs yawed", vehicle_params, curve, bogie_track,
+        BOGIE_RIG, vehicle=bogie,
+    )  # fmt: skip
+    balanced = SteadyCurve.from_cant_deficiency(1600.0, 0.11, 0.0)
+    car_track, car_reason = None, ""
+    try:
+        car_track = curve_study(vehicle_params, balanced, load_vehicle("car"))
+    except WheelsetError as exc:
+        car_reason = str(exc)
+    return CurvesSectionRecord(
+        params.source.rsplit("/", 1)[-1].removesuffix(".toml"),
+        tuple(cases),
+        tuple(case_rows),
+        tuple(radius_rows),
+        speed_rows,
+        bogie_track,
+        bogie_rig,
+        car_track,
+        car_reason,
+    )
+
+
+def _state_table(results: list[tuple[str, CurveResult]]) -> str:
+    lines = [
+        "| case | V [m/s] | wheelset | y [mm] | angle of attack [mrad] | Y right / left [kN] | "
+        "Q right / left [kN] | Y/Q right / left | sum Y [kN] | T-gamma right / left [N] |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for label, r in results:
+        for w in r.wheelsets:
+            lines.append(
+                f"| {label} | {r.curve.speed:.2f} | {w.name} | {w.lateral * 1e3:.3f} | "
+                f"{w.angle_of_attack * 1e3:.3f} | {w.y[0] / 1e3:.2f} / {w.y[1] / 1e3:.2f} | "
+                f"{w.q[0] / 1e3:.1f} / {w.q[1] / 1e3:.1f} | {w.y_over_q[0]:.3f} / "
+                f"{w.y_over_q[1]:.3f} | {w.sum_y / 1e3:.2f} | {w.t_gamma[0]:.1f} / "
+                f"{w.t_gamma[1]:.1f} |"
+            )
+    return "\n".join(lines)
+
+
+def _error_table(rows: tuple[EmulationRow, ...]) -> str:
+    names = ("nu_x", "nu_y", "spin", "Tx", "Ty", "Q", "y", "aoa")
+    lines = [
+        "| case | " + " | ".join(names) + " |",
+        "|---|" + "---|" * len(names),
+    ]
+    for row in rows:
+        if row.errors is None:
+            reason = row.reason.replace("|", "\\|")  # a table cell
+            lines.append(f"| {row.label} | no steady state: {reason} |" + " |" * 7)
+            continue
+        cells = " | ".join(f"{100.0 * row.errors[k]:.2f}" for k in SHOWN)
+        lines.append(f"| {row.label} | {cells} |")
+    return "\n".join(lines)
+
+
+def render(record: CurvesSectionRecord, figure_names: dict[str, str]) -> str:
+    """The section's markdown (from ``record`` only)."""
+    states = [
+        (f"{r.curve.radius:g} m, {r.curve.cant * 1e3:g} mm cant, track", r) for r in record.cases
+    ]
+    parts = [
+        "## Curves on track and their emulation on a rig",
+        "The single wheelset of `" + record.params_name + "` in a constant curve at "
+        f"{DEFICIENCY * 1e3:g} mm cant deficiency: the steady state found by Newton on the "
+        "MuJoCo model after a settling run (on track: each wheel on its local track, the "
+        "effective gravity of the canted, turning frame), and the rig's emulation of it (the "
+        "two rollers' speed difference 2 a0 / R and the cant deficiency's lateral load). "
+        f"Rigs: the set's {RIG_RADIUS:g} m rollers and {LIMIT_RADIUS:g} m rollers, the limit "
+        "r_r -> infinity where only the emulation differs from the track.",
+        _state_table(states),
+        "Emulation error (largest difference over the wheels relative to the track's largest "
+        "magnitude, %):",
+        _error_table(record.case_rows),
+        "Against the radius (100 mm cant, 100 mm deficiency):",
+        _error_table(record.radius_rows),
+        "Against one roller's surface-speed error (1600 m, the limit rig): the steady state "
+        "moves by about e R / (2 a0) of the rolling line, so a rig emulates a wide curve only "
+        "with rollers matched far better than a drive's usual speed accuracy:",
+        _error_table(record.speed_rows),
+    ]
+    if record.bogie_track is not None and record.bogie_rig is not None:
+        parts += [
+            f"The Cooperrider bogie (`{VEHICLE_SET}`) at 1600 m, 110 mm cant, 100 mm deficiency, "
+            f"on track and on its {BOGIE_RIG:g} m rig with each roller pair yawed by b / R:",
+            _state_table([("1600 m, track", record.bogie_track)]),
+            _error_table((record.bogie_rig,)),
+        ]
+    if record.car_track is not None:
+        parts += [
+            "The car at balanced cant (1600 m, 110 mm, no deficiency) on track:",
+            _state_table([("1600 m, balanced, track", record.car_track)]),
+        ]
+    else:
+        parts.append(f"The car at balanced cant has no steady state here: {record.car_reason}")
+    if FIGURE in figure_names:
+        parts.append(f"![curve emulation error]({figure_names[FIGURE]})")
+    return "\n\n".join(parts)
