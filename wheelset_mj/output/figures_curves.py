@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from wheelset_mj.atomic import save_figure
 
@@ -26,26 +26,27 @@ def plot_curves(record: CurvesSectionRecord, path: str) -> None:
             ys = [100.0 * r.errors[key] for r in rows if r.errors is not None]
             left.plot([r.radius for r in rows], ys, ls=line, marker=marker,
                       label=f"{label}, r_r {roller:g} m")  # fmt: skip
-    left.set_xscale("log")
-    left.set_yscale("log")
-    left.set_xlabel("curve radius R [m]")
+    _log_axes(left, "curve radius R [m]")
     left.set_ylabel("emulation error [% of the track's]")
-    left.grid(alpha=0.3, which="both")
-    left.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     rows = [r for r in record.speed_rows if r.errors is not None]
     for (key, label), marker in zip(QUANTITIES, ("o", "s", "^", "v"), strict=True):
         xs = [100.0 * r.speed_error for r in rows]
         ys = [100.0 * r.errors[key] for r in rows if r.errors is not None]
         right.plot(xs, ys, marker=marker, label=label)
-    right.set_xscale("log")
-    right.set_yscale("log")
-    right.set_xlabel("one roller's speed error [%]")
+    _log_axes(right, "one roller's speed error [%]")
     right.set_title("1600 m, the limit rig")
-    right.grid(alpha=0.3, which="both")
-    right.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.16))
     fig.tight_layout()
     save_figure(fig, path, dpi=110)
     plt.close(fig)
+
+
+def _log_axes(ax: Any, xlabel: str) -> None:
+    """Log-log axes with a grid and the legend below the panel (clear of the data)."""
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.16))
 
 
 __all__ = ["plot_curves"]
