@@ -42,7 +42,6 @@ import importlib.metadata
 import json
 import math
 import subprocess
-import time
 import weakref
 from collections.abc import Callable
 from pathlib import Path
@@ -90,7 +89,6 @@ from wheelset_mj.output.recorder.entities import (
 )
 from wheelset_mj.output.recorder.patches import PATCH_FORMAT, PatchPainter, patch_classes
 from wheelset_mj.output.recorder.scene import log_static_scene, scene_columns
-from wheelset_mj.sim import signals
 from wheelset_mj.sim.vehicle_series import VehicleSamples
 
 if TYPE_CHECKING:
@@ -302,13 +300,7 @@ class Recorder:
 
     def wait_for_viewer(self, poll: float = 0.5) -> None:
         """With ``serve``: keep serving after the run until Ctrl-C, then ``close()``."""
-        try:
-            while self._viewer is not None and self._viewer.poll() is None:
-                time.sleep(poll)
-        except KeyboardInterrupt:
-            signals.consume()  # the stop signal ended the serving, as documented
-        finally:
-            self.close()
+        viewer.serve_until_stopped(self._viewer, self.close, poll)
 
     def _start_web_viewer(self) -> None:
         assert self.grpc_url is not None

@@ -28,7 +28,6 @@ from __future__ import annotations
 import json
 import math
 import subprocess
-import time
 import weakref
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -39,7 +38,6 @@ import rerun as rr
 from contact_plugin import SupportKind, WheelOut
 from wheelset_mj.output.recorder import viewer
 from wheelset_mj.output.recorder.entities import CHUNK_SAMPLES, FORCE_SCALE, TIMELINE
-from wheelset_mj.sim import signals
 from wheelset_mj.sim.result import WHEEL_SERIES
 from wheelset_mj.sim.vehicle_series import BODY_CHANNELS, SIDES
 
@@ -168,13 +166,7 @@ class VehicleRecorder:
 
     def wait_for_viewer(self, poll: float = 0.5) -> None:
         """With ``serve``: keep serving after the run until Ctrl-C, then ``close()``."""
-        try:
-            while self._viewer is not None and self._viewer.poll() is None:
-                time.sleep(poll)
-        except KeyboardInterrupt:
-            signals.consume()  # the stop signal ended the serving, as documented
-        finally:
-            self.close()
+        viewer.serve_until_stopped(self._viewer, self.close, poll)
 
     def _flush(self, sim: Simulation) -> None:
         rows = self._rows

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import socket
 import subprocess
+import time
+from collections.abc import Callable
 from pathlib import Path
 from urllib.parse import quote
 
@@ -67,3 +69,19 @@ def start_web_viewer(grpc: str, web_port: int = 0) -> tuple[subprocess.Popen[byt
         start_new_session=True,
     )
     return proc, f"http://{LOCALHOST}:{web}/?url={quote(grpc, safe='')}"
+
+
+def serve_until_stopped(
+    process: subprocess.Popen[bytes] | None, close: Callable[[], None], poll: float = 0.5
+) -> None:
+    """Keep serving while the viewer ``process`` runs, until Ctrl-C (a stop signal ends the
+    serving, as documented, and is consumed), then ``close()``."""
+    from wheelset_mj.sim import signals
+
+    try:
+        while process is not None and process.poll() is None:
+            time.sleep(poll)
+    except KeyboardInterrupt:
+        signals.consume()
+    finally:
+        close()
