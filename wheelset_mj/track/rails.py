@@ -16,7 +16,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from wheelset_mj.errors import ParameterError
 from wheelset_mj.track.irregularity import TrackIrregularity
@@ -43,6 +42,8 @@ class RailSplines:
     def __init__(self, track: TrackIrregularity) -> None:
         if track.distance.size < 4:
             raise ParameterError("a rail spline needs at least 4 samples of the irregularity")
+        from scipy.interpolate import CubicSpline  # deferred: a slow import a run may not need
+
         rails = track.rails()
         self.breakpoints = np.asarray(track.distance, dtype=float)
         self._splines = {
