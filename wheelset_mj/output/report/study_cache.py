@@ -20,6 +20,7 @@ import json
 import os
 import pickle
 import re
+import time
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
@@ -87,10 +88,10 @@ class StudyCache:
                 return record
             except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError):
                 pass  # unreadable: computed again below
-        start = _now()
+        start = time.perf_counter()
         record = compute()
         self._keep(path, record)
-        self._time(name, _now() - start)
+        self._time(name, time.perf_counter() - start)
         return record
 
     def _keep(self, path: Path, record: Any) -> None:
@@ -121,12 +122,6 @@ class StudyCache:
             scratch.replace(self.folder / TIMINGS)
         except OSError:
             pass
-
-
-def _now() -> float:
-    import time
-
-    return time.perf_counter()
 
 
 __all__ = ["FOLDER", "TIMINGS", "StudyCache", "code_digest", "study_key"]

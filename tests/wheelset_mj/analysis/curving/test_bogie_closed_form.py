@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from wheelset_mj.analysis.curving.bogie_closed_form import quasi_static_bogie
+from wheelset_mj.analysis.curving.bogie_closed_form import BogieCurving, quasi_static_bogie
 from wheelset_mj.analysis.curving.steady_state import steady_state
 from wheelset_mj.analysis.curving.study import rig_params
 from wheelset_mj.config.params import load_params
@@ -27,23 +27,10 @@ BEFORE_PARAMS = DATA / "cooperrider_bogie_before_benchmark.toml"
 BEFORE_BOGIE = DATA / "bogie_before_benchmark.toml"
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize(
-    ("radius", "deficiency", "roller"), [(1600.0, 0.1, 1e4), (3000.0, 0.0, 0.6)]
-)
-def test_bogie_on_the_rig_against_the_closed_form(
-    radius: float, deficiency: float, roller: float
-) -> None:
-    """The Cooperrider bogie on a rig (roller pairs not yawed) emulating a curve with 110 mm
-    cant: frame and wheelset offsets within 2 % of the largest, yaws within 2 % of b / R."""
-    vehicle = load_vehicle(BEFORE_BOGIE)
-    params = rig_params(load_params(BEFORE_PARAMS), roller)
-    curve = SteadyCurve.from_cant_deficiency(radius, 0.11, deficiency)
-    reference = quasi_static_bogie(
-        params, vehicle, curve, support_yaw=False, spin=False, normal_gravity=9.81
-    )
-    sim = Simulation(params, curve.speed, vehicle=vehicle, check_rollers=False)
-    sim.run(3.0, observers=(CurveObserver(curve, "rig"),))
+def _assert_steady_state_is(sim: Simulation, reference: BogieCurving, radius: float) -> None:
+    """Newton's steady state of ``sim`` against the closed form: the frame's and wheelsets'
+    lateral offsets within 2 % of the largest, their yaws within 2 % of b / R, the frame's roll
+    within 2 %."""
     state = steady_state(sim)
     joint = {
         n: int(sim.model.jnt_qposadr[mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_JOINT, n)])
@@ -66,6 +53,26 @@ def test_bogie_on_the_rig_against_the_closed_form(
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize(
+    ("radius", "deficiency", "roller"), [(1600.0, 0.1, 1e4), (3000.0, 0.0, 0.6)]
+)
+def test_bogie_on_the_rig_against_the_closed_form(
+    radius: float, deficiency: float, roller: float
+) -> None:
+    """The Cooperrider bogie on a rig (roller pairs not yawed) emulating a curve with 110 mm
+    cant: frame and wheelset offsets within 2 % of the largest, yaws within 2 % of b / R."""
+    vehicle = load_vehicle(BEFORE_BOGIE)
+    params = rig_params(load_params(BEFORE_PARAMS), roller)
+    curve = SteadyCurve.from_cant_deficiency(radius, 0.11, deficiency)
+    reference = quasi_static_bogie(
+        params, vehicle, curve, support_yaw=False, spin=False, normal_gravity=9.81
+    )
+    sim = Simulation(params, curve.speed, vehicle=vehicle, check_rollers=False)
+    sim.run(3.0, observers=(CurveObserver(curve, "rig"),))
+    _assert_steady_state_is(sim, reference, radius)
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize(("radius", "deficiency"), [(1600.0, 0.1), (3000.0, 0.0)])
 def test_bogie_on_curved_track_against_the_closed_form(radius: float, deficiency: float) -> None:
     """The Cooperrider bogie on a curved track (the local track under each wheelset yawed by
@@ -81,27 +88,10 @@ def test_bogie_on_curved_track_against_the_closed_form(radius: float, deficiency
     reference = quasi_static_bogie(params, vehicle, curve)
     sim = Simulation(params, curve.speed, vehicle=vehicle, support_motion=curve_motion(curve))
     sim.run(3.0, observers=(CurveObserver(curve),))
-    state = steady_state(sim)
-    joint = {
-        n: int(sim.model.jnt_qposadr[mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_JOINT, n)])
-        for n in ("frame/lateral", "frame/yaw", "frame/roll")
-    }
-    wheelsets = sim.fleet.built.wheelsets  # type: ignore[union-attr]
-    lateral = np.array(
-        [state.qpos[joint["frame/lateral"]]] + [state.qpos[w.qpos[Dof.LATERAL]] for w in wheelsets]
-    )
-    expected = np.concatenate([[reference.frame[0]], reference.lateral])
-    assert np.max(np.abs(lateral - expected)) < 0.02 * np.max(np.abs(expected))
+    _assert_steady_state_is(sim, reference, radius)
     radial = 1.074 / radius
-    yaws = np.array(
-        [state.qpos[joint["frame/yaw"]]] + [state.qpos[w.qpos[Dof.YAW]] for w in wheelsets]
-    )
-    assert np.max(np.abs(yaws - np.concatenate([[reference.frame[1]], reference.yaw]))) < (
-        0.02 * radial
-    )
     aoa = np.array([w.angle_of_attack for w in curving_quantities(sim, curve)])
     assert np.max(np.abs(aoa - reference.angle_of_attack)) < 0.02 * radial
-    assert state.qpos[joint["frame/roll"]] == pytest.approx(reference.frame[2], rel=0.02)
 
 
 def test_bogie_on_track_steers_towards_radial() -> None:
