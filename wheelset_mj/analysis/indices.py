@@ -49,7 +49,9 @@ Limits:
   (gensys.se/course/UIC518_tests.html); the 100 m window, the 10 m step and the limit are the
   standard's (EN 14363:2016, 7.6; not quoted verbatim here). The filter is a 4th-order
   Butterworth band-pass applied forwards and backwards (zero phase; the standard does not fix
-  the filter's order).
+  the filter's order). Which frequency is f0 (the user's, the linear model's least-damped
+  hunting mode on an excited run, or the lateral displacement's spectral peak) is
+  ``wheelset_mj.analysis.en14363_band``'s rule.
 
   On a bare wheelset (no bogie: the suspension is tied to the ground) the criterion measures
   inertia: Newton's lateral law gives sum Y = m v'' + k_y v + c_y v', so a limit cycle of
@@ -67,13 +69,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import IntEnum
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from contact_plugin import N_CONTACT, ContactParam, WheelOut, flange_force
 from wheelset_mj.config.params import Params
 from wheelset_mj.errors import ParameterError, ScenarioError
+
+if TYPE_CHECKING:
+    from wheelset_mj.analysis.en14363_band import BandCentre, BandRule
 
 NADAL_FLANGE_ANGLE = math.radians(70.0)  # beta [rad] of the S1002 flange (EN 13715), for reference
 SLIDING_MEAN_LENGTH = 2.0  # [m of running] of the Y/Q and sum Y sliding means (EN 14363 7.5)
@@ -348,15 +353,19 @@ def indices_summary(
     idx: WheelIndices,
     params: Params,
     flange_angle: float | None = None,
+    rule: BandRule | None = None,
 ) -> dict[str, Any]:
     """The JSON summary (keys of ``summary_indices``) from per-sample indices.
 
     ``flange_angle`` beta [rad] for Nadal's limit; default the wheel profile's
     (``flange_angle_of``; None for the dicone: no Nadal limit, ``nadal_reason`` says why).
-    The EN 14363 band's centre f0 is the hunting frequency: the spectral peak of the lateral
-    displacement v (``wheelset_mj.analysis.signals.dominant_frequency``), not of sum Y, whose
-    flange impacts put its peak on a harmonic.
+    The EN 14363 band's centre f0 follows ``rule`` (``en14363_band.band_centre``; default a
+    run without excitation: the spectral peak of the lateral displacement v,
+    ``wheelset_mj.analysis.signals.dominant_frequency``, not of sum Y, whose flange impacts put
+    its peak on a harmonic); ``en14363_frequency_source`` and ``en14363_frequency_note`` say
+    which, beside both candidates.
     """
+    from wheelset_mj.analysis.en14363_band import BandRule, band_centre
     from wheelset_mj.analysis.signals import dominant_frequency
 
     axle_load = params.axle_load
@@ -365,10 +374,11 @@ def indices_summary(
         float(distance[-1]) * idx.time.size / max(idx.time.size - 1, 1) if idx.time.size else 0.0
     )
     criterion: StabilityCriterion | None = None
+    centre = None
     en_reason: str | None = None
     if idx.time.size >= 8 and covered >= EN14363_WINDOW:
-        f0 = dominant_frequency(idx.time, idx.lateral)
-        criterion = en14363_criterion(idx.time, idx.sum_y, idx.speed, axle_load, f0)
+        centre = band_centre(rule or BandRule(), dominant_frequency(idx.time, idx.lateral))
+        criterion = en14363_criterion(idx.time, idx.sum_y, idx.speed, axle_load, centre.frequency)
     else:
         en_reason = (
             f"the run covers {covered:.4g} m ({idx.time.size} samples), less than one "
@@ -405,7 +415,21 @@ def indices_summary(
         "en14363_margin": None if criterion is None else criterion.margin,
         "en14363_frequency": None if criterion is None else criterion.frequency,
         "en14363_reason": en_reason,
+        **_centre_keys(centre, rule),
         "t_gamma_mean": [float(np.mean(idx.t_gamma[:, j])) for j in Wheel],
+    }
+
+
+def _centre_keys(centre: BandCentre | None, rule: BandRule | None) -> dict[str, Any]:
+    """The band centre's source and candidates (``en14363_band``); the linear mode's even
+    without a criterion (a run shorter than one window)."""
+    linear = None if rule is None else rule.linear
+    return {
+        "en14363_frequency_source": None if centre is None else centre.source.value,
+        "en14363_frequency_note": None if centre is None else centre.note,
+        "en14363_peak_frequency": None if centre is None else centre.peak_frequency,
+        "en14363_linear_frequency": None if linear is None else linear.frequency,
+        "en14363_linear_growth_rate": None if linear is None else linear.growth_rate,
     }
 
 
@@ -414,6 +438,7 @@ def summary_indices(
     params: Params,
     record: np.ndarray | None = None,
     flange: bool = True,
+    rule: BandRule | None = None,
 ) -> dict[str, Any]:
     """The railway indices of a run for ``simulate --json``: ``y_over_q_max`` [right, left]
     [-] and ``sum_y_max`` [N], the largest |2 m sliding mean| (None with
@@ -422,8 +447,11 @@ def summary_indices(
     flange angle (else None and ``nadal_reason``), ``nadal_flange_angle_deg``;
     ``prudhomme_limit`` [N]; ``en14363_sum_y_rms_max`` [N], ``en14363_limit`` [N],
     ``en14363_pass``, ``en14363_margin`` [N], ``en14363_frequency`` [Hz] (None, with
-    ``en14363_reason``, when the run covers less than 100 m); ``t_gamma_mean`` [right, left]
-    [N].
+    ``en14363_reason``, when the run covers less than 100 m) with its
+    ``en14363_frequency_source`` (``user``, ``linear_mode``, ``spectral_peak``) and
+    ``en14363_frequency_note``, ``en14363_peak_frequency`` [Hz], ``en14363_linear_frequency``
+    [Hz] and ``en14363_linear_growth_rate`` [1/s] (``rule``, ``en14363_band``: default a run
+    without excitation); ``t_gamma_mean`` [right, left] [N].
 
     ``result``: a ``Result`` (time, lateral, speed). ``record``: the per-wheel contact record
     (``sim.samples.wheels[:n]``); without it the Result's ``wheels`` must hold ``force_x``,
@@ -449,11 +477,15 @@ def summary_indices(
         ):
             record[:, :, col] = result.wheels[name]
     idx = indices_from_record(result.time, result.lateral, record, params, result.speed, flange)
-    return indices_summary(idx, params)
+    return indices_summary(idx, params, rule=rule)
 
 
 def wheelset_indices(
-    result: Any, record: np.ndarray, params: dict[str, Params], flange: bool = True
+    result: Any,
+    record: np.ndarray,
+    params: dict[str, Params],
+    flange: bool = True,
+    rule: BandRule | None = None,
 ) -> dict[str, dict[str, Any]]:
     """``summary_indices`` of every wheelset of a vehicle's run, by wheelset name.
 
@@ -462,7 +494,9 @@ def wheelset_indices(
     N_WHEEL_OUTPUTS): the contact record of every pair, two per wheelset in ``result.
     wheelsets`` order (``sim.samples.wheels[:n]``); ``params``: each wheelset's parameter set
     (its axle load for the limits). Each entry also has ``lateral_amplitude`` [m] (max |v| over
-    the last 20 % of the run) and ``normal_force_mean`` [N] (right, left)."""
+    the last 20 % of the run) and ``normal_force_mean`` [N] (right, left). ``rule``: the
+    EN 14363 band centre's (``en14363_band``), one for the vehicle; a wheelset's own spectral
+    peak where the rule takes the peak."""
     out: dict[str, dict[str, Any]] = {}
     n = result.time.size
     tail = slice(int(0.8 * n), n)
@@ -470,7 +504,7 @@ def wheelset_indices(
         lateral = result.bodies[name]["lateral"]
         rows = record[:, 2 * k : 2 * k + 2]
         idx = indices_from_record(result.time, lateral, rows, params[name], result.speed, flange)
-        entry = indices_summary(idx, params[name])
+        entry = indices_summary(idx, params[name], rule=rule)
         entry["lateral_amplitude"] = float(np.max(np.abs(lateral[tail])))
         entry["normal_force_mean"] = [float(np.mean(rows[:, j, WheelOut.N])) for j in (0, 1)]
         out[name] = entry

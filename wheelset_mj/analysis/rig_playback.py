@@ -13,8 +13,11 @@ Per run (``PlaybackRun``), after the first ``SETTLE`` s (the 10 m fade-in and th
   vertical acceleration [m/s^2] (``point``: the car's floor centre, a bogie's frame centre, the
   single wheelset's axle centre);
 - ride comfort at that point (``ride_comfort.point_comfort``: EN 12299's N_MV, Sperling's Wz);
-- EN 14363's sliding rms of sum Y (``indices``: the criterion's band about the lateral
-  displacement's spectral peak, 100 m windows) of every wheelset, and its limit;
+- EN 14363's sliding rms of sum Y (``indices``, 100 m windows) of every wheelset, and its
+  limit; the band f0 +- 2 Hz about the linear model's least-damped hunting mode at the run's
+  speed on its own support, track or rollers of r_r (``en14363_band``: the runs are excited,
+  so the lateral displacement's spectral peak is the track's long wavelengths), or the
+  spectral peak where that mode grows;
 - the point's acceleration itself (``time``, ``acceleration``), for checks by hand.
 
 ``band_ratios(rig, track, channel)``: per band of ``BANDS`` (octaves below 20 Hz) the rig's
@@ -92,6 +95,8 @@ class PlaybackRun:
     en14363_frequency: float | None  # [Hz], the leading wheelset's band centre
     time: np.ndarray  # [s], after SETTLE
     acceleration: np.ndarray  # (n, 3) [m/s^2] at the point
+    en14363_source: str = ""  # ``en14363_band.CentreSource`` value of the leading wheelset
+    en14363_note: str = ""  # where its band centre came from, one line
 
 
 def band_power(frequency: np.ndarray, psd: np.ndarray, lo: float, hi: float) -> float:
@@ -118,21 +123,25 @@ def rms_ratio(rig: PlaybackRun, track: PlaybackRun, channel: str, lo: float, hi:
     return math.sqrt(band_power(rig.frequency, rig.spectra[channel], lo, hi) / p_track)
 
 
-def _sum_y(sim: Any, result: Any, params: Params) -> tuple[dict[str, float | None], float, Any]:
+def _sum_y(
+    sim: Any, result: Any, params: Params, check_rollers: bool
+) -> tuple[dict[str, float | None], float, dict[str, Any]]:
     """EN 14363's sliding rms max of sum Y per wheelset, its limit and the leading wheelset's
-    band centre (``analysis.indices``)."""
+    indices (``analysis.indices``; the band centre by ``en14363_band.simulation_rule``)."""
+    from wheelset_mj.analysis.en14363_band import simulation_rule
     from wheelset_mj.analysis.indices import summary_indices, wheelset_indices
 
     n = result.time.size
     record = np.asarray(sim.samples.wheels[:n])
+    rule = simulation_rule(sim, check_rollers=check_rollers)
     if sim.fleet is None:
-        entries = {"wheelset": summary_indices(result, params, record=record)}
+        entries = {"wheelset": summary_indices(result, params, record=record, rule=rule)}
     else:
         per_ws = {w.name: w.params for w in sim.fleet.built.wheelsets}
-        entries = wheelset_indices(result, record, per_ws)
+        entries = wheelset_indices(result, record, per_ws, rule=rule)
     lead = entries[next(iter(entries))]
     rms = {name: e["en14363_sum_y_rms_max"] for name, e in entries.items()}
-    return rms, float(lead["en14363_limit"]), lead["en14363_frequency"]
+    return rms, float(lead["en14363_limit"]), lead
 
 
 def playback_run(
@@ -202,11 +211,12 @@ def playback_run(
         inside = s.frequency <= F_MAX
         frequency = s.frequency[inside]
         spectra[name] = s.psd[inside]
-    rms, limit, f0 = _sum_y(sim, result, run_params)
+    rms, limit, lead = _sum_y(sim, result, run_params, roller_radius < 2.0)
     comfort = point_comfort(acc.time, acc.series["point"], discard=SETTLE)
     return PlaybackRun(
         label, roller_radius, "completed", "", point, frequency, spectra, comfort, rms, limit,
-        f0, t, a,
+        lead["en14363_frequency"], t, a, lead["en14363_frequency_source"] or "",
+        lead["en14363_frequency_note"] or "",
     )  # fmt: skip
 
 

@@ -118,6 +118,14 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--seed", type=int, help="the spectrum's random phases (default 0)")
     p.add_argument(
+        "--en14363-frequency",
+        type=float,
+        metavar="HZ",
+        help="centre f0 [Hz] of EN 14363's sum Y band (f0 +- 2 Hz); default: the linear "
+        "model's least-damped hunting mode on an excited run (irregularity, out-of-roundness) "
+        "while it is damped, else the lateral displacement's spectral peak",
+    )
+    p.add_argument(
         "--roller-harmonic",
         action="append",
         type=_harmonic_arg,
@@ -255,7 +263,9 @@ def _frequency_summary(time: np.ndarray, lateral: np.ndarray) -> dict[str, Any]:
     }
 
 
-def _indices_summary(sim: Any, result: Any, params: Any, flange: bool) -> dict[str, Any]:
+def _indices_summary(
+    sim: Any, result: Any, params: Any, flange: bool, user_f0: float | None = None
+) -> dict[str, Any]:
     """The railway indices of the run (``wheelset_mj.analysis.indices.summary_indices``: Y/Q,
     sum Y, Nadal, Prud'homme, EN 14363, T-gamma) from its per-wheel records, the same keys for
     every vehicle: ``vehicle`` (its name), ``wheelsets`` (per wheelset its indices,
@@ -266,7 +276,12 @@ def _indices_summary(sim: Any, result: Any, params: Any, flange: bool) -> dict[s
     contact included: no flange spring), so Y, Q, sum Y and Y/Q are exact; its creepages are the
     dominant contact's, so ``t_gamma_mean`` is the summed creep force times the dominant
     contact's creepage (exact while each wheel has one contact), and ``t_gamma_method`` says so.
+
+    EN 14363's band centre: ``user_f0`` [Hz] (``--en14363-frequency``), else the rule of
+    ``analysis.en14363_band`` (on an excited run the linear model's hunting mode at the run's
+    speed and support, built only then).
     """
+    from wheelset_mj.analysis.en14363_band import simulation_rule
     from wheelset_mj.analysis.indices import summary_indices, wheelset_indices
     from wheelset_mj.sim.samples import SampleBuffers
     from wheelset_mj.sim.vehicle_series import VehicleSamples
@@ -277,7 +292,8 @@ def _indices_summary(sim: Any, result: Any, params: Any, flange: bool) -> dict[s
             return {"vehicle": result.vehicle}
         record = np.asarray(sim.samples.wheels[:n])
         per_ws = {w.name: w.params for w in sim.fleet.built.wheelsets}
-        wheelsets = wheelset_indices(result, record, per_ws, flange)
+        rule = simulation_rule(sim, user_f0)
+        wheelsets = wheelset_indices(result, record, per_ws, flange, rule)
         lead = dict(wheelsets[result.wheelsets[0]])  # the leading wheelset's, at the top
         for key in ("lateral_amplitude", "normal_force_mean"):
             lead.pop(key)
@@ -285,10 +301,11 @@ def _indices_summary(sim: Any, result: Any, params: Any, flange: bool) -> dict[s
     if n < 2 or not isinstance(sim.samples, SampleBuffers):
         return {"vehicle": "wheelset"}
     record = np.asarray(sim.samples.wheels[:n])
+    rule = simulation_rule(sim, user_f0)
     if params.profiles is None:
-        out = summary_indices(result, params, record=record, flange=flange)
+        out = summary_indices(result, params, record=record, flange=flange, rule=rule)
     else:
-        out = summary_indices(result, params, record=record, flange=False)
+        out = summary_indices(result, params, record=record, flange=False, rule=rule)
         out["t_gamma_method"] = "summed creep force x dominant contact's creepage"
     tail = slice(int(0.8 * n), n)
     entry = {
@@ -523,6 +540,11 @@ def _run(args: argparse.Namespace) -> int:
     if scenario.support is not None:
         params = params.with_support(scenario.support)
     run = scenario.run  # the one run configuration, from the file and the flags
+    user_f0 = None
+    if args.en14363_frequency is not None:
+        from wheelset_mj.analysis.en14363_band import check_user_frequency
+
+        user_f0 = check_user_frequency(args.en14363_frequency, run.sample_rate)
     if args.axle_torque is not None:
         _check_axle_torque(args.axle_torque, params, run.creep_model)
     motion = _curve_motion(params, scenario, vehicle is not None)
@@ -573,7 +595,7 @@ def _run(args: argparse.Namespace) -> int:
         finally:
             close_progress()
         payload = versioned(summary(result, paths), result, params)
-        payload.update(_indices_summary(sim, result, params, run.flange))
+        payload.update(_indices_summary(sim, result, params, run.flange, user_f0))
         payload.update(_comfort(sim, floor))
         if args.json:
             print(dump_json(payload))
