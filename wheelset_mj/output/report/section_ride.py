@@ -10,8 +10,10 @@ of ``DURATION`` s (kept short for the report's time: N_MV is the 95th percentile
 ``(DURATION - SETTLE) / 5`` windows where the standard takes 60), after ``SETTLE`` s.
 
 Shown: response spectra (figure), ride comfort at one point per vehicle (EN 12299's N_MV,
-Sperling's Wz), EN 14363's sliding rms of sum Y per wheelset, and the rig's band rms over the
-track's per octave below 20 Hz (where the rig's response departs from the track's).
+Sperling's Wz), EN 14363's sliding rms of sum Y per wheelset with its band centre f0 per run
+(``analysis.en14363_band``: the linear model's least-damped hunting mode on the run's
+support), and the rig's band rms over the track's per octave below 20 Hz (where the rig's
+response departs from the track's).
 
 ``compute`` returns the typed record; ``render`` formats it and computes nothing.
 """
@@ -126,6 +128,21 @@ def _bands(v: VehiclePlayback, channel: str, radii: tuple[float, ...]) -> str:
     return "\n".join(lines)
 
 
+def _band_centres(v: VehiclePlayback) -> str:
+    """EN 14363's band centre f0 of each shown run and where it came from."""
+    sources = {"linear_mode": "linear hunting mode", "spectral_peak": "spectral peak"}
+    cells = []
+    for run in (v.track, *v.rigs):
+        if run.status != "completed" or run.en14363_frequency is None:
+            continue
+        if run.roller_radius not in REPORTED and not math.isinf(run.roller_radius):
+            continue
+        support = "track" if math.isinf(run.roller_radius) else f"{run.roller_radius:g} m"
+        source = sources.get(run.en14363_source, run.en14363_source)
+        cells.append(f"{support} {run.en14363_frequency:.3f} Hz ({source})")
+    return "EN 14363 band centre f0: " + ", ".join(cells) + "." if cells else ""
+
+
 def deficit_at(v: VehiclePlayback, radius: float) -> PlaybackRun | None:
     """The rig run of ``radius`` [m], if it completed."""
     for run in v.rigs:
@@ -158,13 +175,18 @@ def render(record: RideSectionRecord, figure_names: dict[str, str]) -> str:
         f"{record.speed / t.band[0]:.0f} Hz the track holds no excitation and the response is "
         "orders of magnitude down: the band ratios there compare residues. EN 14363's sliding "
         "rms of sum Y: 100 m windows of the sum of a wheelset's lateral forces, band-passed "
-        "about the lateral displacement's spectral peak.",
+        "over f0 +- 2 Hz (from 0.1 Hz), f0 the least-damped hunting mode of the linear model "
+        "at the run's speed on its own support (track, or rollers of that radius): the runs "
+        "are excited by the track, so the lateral displacement's spectral peak is the "
+        "track's long wavelengths, not a hunting frequency (where the linear mode grows, the "
+        "run hunts and its spectral peak is taken; docs/TRACK_IRREGULARITIES.md).",
     ]
     for v in record.vehicles:
         title = "the single wheelset" if v.vehicle == "wheelset" else f"the {v.vehicle}"
         parts += [
             f"**{title[0].upper() + title[1:]}** (`{v.params_name}`), at {v.track.point}:",
             _side_by_side(v),
+            _band_centres(v),
             "Rig band rms over the track's, leading wheelset's lateral displacement:",
             _bands(v, "lateral", REPORTED),
         ]

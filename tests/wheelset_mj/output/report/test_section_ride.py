@@ -7,6 +7,10 @@ physics it reports.
   monotonically with r_r, and as 1/r_r (its product with r_r constant within 15 % from 3 m on);
   at 0.45 m the difference (18.9 % measured) is in the text.
 - EN 14363's sliding rms of sum Y converges to the track's as r_r grows (within 1 % at 100 m).
+- EN 14363's band centre f0 of every run is the linear model's least-damped hunting mode on
+  its own support (``analysis.en14363_band``): the wheelset's on track equals ``linear_mode``
+  computed here; on the rigs it falls towards the track's as r_r grows (1.810 Hz at 0.45 m,
+  1.650 Hz at 100 m, 1.649 Hz on track); the text shows each.
 - Comfort: N_MV and Sperling's Wz equal a hand computation from the stored accelerations
   (weighting in the frequency domain with ISO 8041's transfer functions written out in
   ``tests/wheelset_mj/test_comfort.py``; 5 s windows, the 95th percentile; Wz from numpy's FFT),
@@ -116,3 +120,23 @@ def test_render_shows_the_record(record: RideSectionRecord) -> None:
                 assert f"| rollers {run.roller_radius:g} m | {run.comfort['n_mv']:.3f} |" in text
                 assert f"{ratio:.3f} |" in text
     assert "![response spectra on track and rigs](ride.png)" in text
+
+
+def test_en14363_band_centre_is_each_run_s_linear_hunting_mode(
+    record: RideSectionRecord, study_params
+) -> None:
+    from wheelset_mj.analysis.en14363_band import linear_mode
+
+    wheelset, rigs = _completed(record)
+    mode = linear_mode(study_params.with_support("track"), None, record.speed)
+    assert mode.growth_rate < 0.0
+    assert wheelset.track.en14363_frequency == pytest.approx(mode.frequency, rel=1e-9)
+    centres = [r.en14363_frequency for r in rigs]
+    assert all(a > b for a, b in zip(centres, centres[1:], strict=False)), centres
+    assert centres[-1] == pytest.approx(mode.frequency, rel=1e-3)  # 100 m rollers
+    text = sr.render(record, {})
+    for v in record.vehicles:
+        for run in (v.track, *v.rigs):
+            assert run.en14363_source == "linear_mode", (v.vehicle, run.label, run.en14363_note)
+            assert run.en14363_note.startswith(f"f0 = {run.en14363_frequency:.4g} Hz")
+        assert f"track {v.track.en14363_frequency:.3f} Hz (linear hunting mode)" in text
