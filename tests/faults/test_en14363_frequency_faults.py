@@ -1,7 +1,8 @@
 """``simulate --en14363-frequency``: a band centre that is not a frequency (<= 0, NaN, inf) or
 whose band the run's samples cannot resolve (f0 + 2 Hz at or beyond the Nyquist frequency,
 500 Hz at the default 1000 Hz samples, or 50 Hz at ``sample_rate = 100`` of a scenario) is one
-line of error naming the option, exit 2, before the run."""
+line of error naming the option, exit 2, before the run; with ``--stream`` (no indices) the
+option has no effect and is refused."""
 
 from __future__ import annotations
 
@@ -35,3 +36,12 @@ def test_the_nyquist_limit_follows_the_scenario_s_sample_rate(run_cli, tmp_path)
     assert "--en14363-frequency 48 Hz" in run.err
     ok = run_cli(["simulate", str(scenario), "--json", "--en14363-frequency", "47.5"])
     assert ok.code == 0, ok.err
+
+
+def test_with_stream_the_option_has_no_effect(run_cli, tmp_path):
+    csv = tmp_path / "run.csv"
+    argv = ["simulate", "--duration", "0.01", "--stream", "--csv", csv, "--en14363-frequency", "5"]
+    run = run_cli(argv)
+    assert run.code == 2 and run.out == "" and not csv.exists()
+    assert "simulate --en14363-frequency has no effect here" in run.err
+    assert len(run.err.strip().splitlines()) == 1

@@ -193,6 +193,12 @@ INEFFECTIVE_OPTIONS: tuple[tuple[tuple[str, ...], str, Any, str], ...] = (
         lambda a: a.irregularity is None and a.scenario is None,
         "it draws the phases of --irregularity SPECTRUM:LEVEL",
     ),
+    (
+        ("simulate",),
+        "--en14363-frequency",
+        lambda a: a.stream,
+        "it centres the EN 14363 band of the summary's indices; a --stream run has none",
+    ),
 )
 """(commands, option, has no effect given the parsed args?, what it is for): an option a user
 gave that would change nothing is refused in one line (``refuse_ineffective_options``)."""
