@@ -21,9 +21,12 @@ vehicle's instability frequency f0 (f0 +- 2 Hz, ``indices.EN14363_HALF_BAND``) b
    damped (Re s < 0). The vehicle is stable there, and v's spectral peak is the track's long
    wavelengths (V / L, 0.2-0.6 Hz at 30 m/s on German low track of 3-70 m), not a hunting
    frequency; the linear mode is where an instability would show. When the linear mode grows
-   (Re s >= 0) the run hunts and the band goes where it hunts: the spectral peak of v, source
-   ``spectral_peak``. When the linear model finds no hunting mode (a user model, say) the
-   spectral peak is taken and ``BandCentre.note`` says why.
+   (Re s >= 0) the run hunts and the band goes where it hunts: the spectral peak of v within
+   ``HUNTING_RANGE`` (half to twice the linear mode's frequency: a limit cycle's frequency
+   moves with its amplitude, stiffer on a flange, while the track's long wavelengths, which
+   may still carry v's largest peak, lie below), source ``spectral_peak``. When the linear
+   model finds no hunting mode (a user model, say) v's spectral peak over all frequencies is
+   taken and ``BandCentre.note`` says why.
 
 Not caught by the rule: an excited run hunting on a limit cycle below the linear critical
 speed (between the nonlinear and the linear critical speed, kicked there by the track) keeps
@@ -40,11 +43,14 @@ from dataclasses import dataclass
 from enum import Enum
 from typing import Any
 
+import numpy as np
+
 from wheelset_mj.config.params import Params
 from wheelset_mj.errors import ScenarioError, WheelsetError
 
 __all__ = [
     "FREQUENCY_OPTION",
+    "HUNTING_RANGE",
     "BandCentre",
     "BandRule",
     "CentreSource",
@@ -56,6 +62,7 @@ __all__ = [
 ]
 
 FREQUENCY_OPTION = "--en14363-frequency"  # the user's f0 on the command line
+HUNTING_RANGE = (0.5, 2.0)  # where a hunting run's peak is sought, x the linear mode's f [-]
 
 
 class CentreSource(Enum):
@@ -100,8 +107,12 @@ class BandCentre:
     linear_growth_rate: float | None  # its Re s [1/s]
 
 
-def band_centre(rule: BandRule, peak: float | None) -> BandCentre:
-    """f0 by the module docstring's rule from ``rule`` and v's spectral peak ``peak`` [Hz]."""
+def band_centre(rule: BandRule, time: np.ndarray, lateral: np.ndarray) -> BandCentre:
+    """f0 by the module docstring's rule from ``rule`` and the wheelset's lateral displacement
+    v ``lateral`` [m] sampled at ``time`` [s] (uniform)."""
+    from wheelset_mj.analysis.signals import dominant_frequency
+
+    peak = dominant_frequency(time, lateral)
     lin = rule.linear
     both = (peak, None if lin is None else lin.frequency, None if lin is None else lin.growth_rate)
     if rule.user is not None:
@@ -121,11 +132,15 @@ def band_centre(rule: BandRule, peak: float | None) -> BandCentre:
         return BandCentre(peak, CentreSource.SPECTRAL_PEAK, note, *both)
     mode = f"Re s = {lin.growth_rate:+.3g} 1/s at {lin.speed:g} m/s on {lin.support}"
     if lin.growth_rate >= 0.0:
+        low, high = HUNTING_RANGE[0] * lin.frequency, HUNTING_RANGE[1] * lin.frequency
+        hunting = dominant_frequency(time, lateral, (low, high))
+        f0 = peak if hunting is None else hunting
         note = (
-            f"f0 = {peak_text} Hz, spectral peak of the lateral displacement (the linear "
-            f"model's hunting mode grows, {mode}: the run hunts)"
+            f"f0 = {'-' if f0 is None else format(f0, '.4g')} Hz, spectral peak of the lateral "
+            f"displacement within {low:.3g}-{high:.3g} Hz (the linear model's hunting mode "
+            f"at {lin.frequency:.4g} Hz grows, {mode}: the run hunts)"
         )
-        return BandCentre(peak, CentreSource.SPECTRAL_PEAK, note, *both)
+        return BandCentre(f0, CentreSource.SPECTRAL_PEAK, note, *both)
     note = f"f0 = {lin.frequency:.4g} Hz, least-damped hunting mode of the linear model ({mode})"
     return BandCentre(lin.frequency, CentreSource.LINEAR_MODE, note, *both)
 

@@ -366,7 +366,6 @@ def indices_summary(
     which, beside both candidates.
     """
     from wheelset_mj.analysis.en14363_band import BandRule, band_centre
-    from wheelset_mj.analysis.signals import dominant_frequency
 
     axle_load = params.axle_load
     distance = idx.speed * (idx.time - idx.time[0]) if idx.time.size else idx.time
@@ -377,7 +376,7 @@ def indices_summary(
     centre = None
     en_reason: str | None = None
     if idx.time.size >= 8 and covered >= EN14363_WINDOW:
-        centre = band_centre(rule or BandRule(), dominant_frequency(idx.time, idx.lateral))
+        centre = band_centre(rule or BandRule(), idx.time, idx.lateral)
         criterion = en14363_criterion(idx.time, idx.sum_y, idx.speed, axle_load, centre.frequency)
     else:
         en_reason = (

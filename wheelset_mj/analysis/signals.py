@@ -19,9 +19,12 @@ from contact_plugin import ContactError
 from wheelset_mj.errors import NumericalError
 
 
-def dominant_frequency(time: np.ndarray, signal: np.ndarray) -> float | None:
+def dominant_frequency(
+    time: np.ndarray, signal: np.ndarray, band: tuple[float, float] | None = None
+) -> float | None:
     """Frequency [Hz] of the largest spectral peak of ``signal`` (mean removed), or None for a
-    constant or too short signal. Zero-padded 4x, Hann window; uniform sampling assumed."""
+    constant or too short signal. Zero-padded 4x, Hann window; uniform sampling assumed.
+    ``band`` (lo, hi) [Hz]: the largest peak within it (None where no line falls inside)."""
     if time.size < 8:
         return None
     centred = signal - signal.mean()
@@ -31,7 +34,12 @@ def dominant_frequency(time: np.ndarray, signal: np.ndarray) -> float | None:
     n_fft = 1 << (4 * time.size - 1).bit_length()
     spectrum = np.abs(np.fft.rfft(centred * np.hanning(time.size), n=n_fft))
     freqs = np.fft.rfftfreq(n_fft, dt)
-    return float(freqs[1 + int(np.argmax(spectrum[1:]))])
+    if band is None:
+        return float(freqs[1 + int(np.argmax(spectrum[1:]))])
+    inside = np.flatnonzero((freqs >= band[0]) & (freqs <= band[1]) & (freqs > 0.0))
+    if inside.size == 0:
+        return None
+    return float(freqs[inside[int(np.argmax(spectrum[inside]))]])
 
 
 @dataclass(frozen=True)

@@ -123,7 +123,8 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         metavar="HZ",
         help="centre f0 [Hz] of EN 14363's sum Y band (f0 +- 2 Hz); default: the linear "
         "model's least-damped hunting mode on an excited run (irregularity, out-of-roundness) "
-        "while it is damped, else the lateral displacement's spectral peak",
+        "while it is damped, else the lateral displacement's spectral peak (near that mode "
+        "where it grows)",
     )
     p.add_argument(
         "--roller-harmonic",

@@ -1,7 +1,8 @@
 """The centre f0 of EN 14363's sum Y band (``analysis.en14363_band``) held against traceable
 numbers.
 
-- The rule (module docstring of ``en14363_band``), branch by branch.
+- The rule (module docstring of ``en14363_band``), branch by branch, on a synthetic v of the
+  track's 0.4 Hz (3 mm) and a hunting line at 4.1 Hz (0.2 mm).
 - A stable wheelset over a lateral alignment of three harmonics (0.3 Hz, the linear mode's
   frequency f_lin, and f_lin + 2 Hz, the band's upper edge): f0 is the linear model's hunting
   mode, equal to the independent full-order linear model's (``sweep.least_damped`` of
@@ -46,34 +47,46 @@ STABLE = LinearMode(4.95, -0.81, 50.0, "track")
 GROWING = LinearMode(4.0, 0.3, 80.0, "track")
 
 
+T = np.arange(0.0, 20.0, 1e-3)  # [s]: 20 s at 1 kHz, lines every 0.0125 Hz (4x padding)
+TRACK_AND_HUNT = 3e-3 * np.sin(2 * np.pi * 0.4 * T) + 0.2e-3 * np.sin(2 * np.pi * 4.1 * T)
+
+
 def test_the_user_s_f0_wins_whatever_the_run() -> None:
     for rule in (BandRule(3.0), BandRule(3.0, True, STABLE), BandRule(3.0, True, GROWING)):
-        centre = band_centre(rule, 0.4)
+        centre = band_centre(rule, T, TRACK_AND_HUNT)
         assert (centre.frequency, centre.source) == (3.0, CentreSource.USER)
 
 
 def test_without_excitation_the_spectral_peak_is_the_centre() -> None:
-    centre = band_centre(BandRule(), 4.2)
-    assert (centre.frequency, centre.source) == (4.2, CentreSource.SPECTRAL_PEAK)
+    centre = band_centre(BandRule(), T, 1e-3 * np.sin(2 * np.pi * 4.2 * T))
+    assert centre.source is CentreSource.SPECTRAL_PEAK
+    assert centre.frequency == centre.peak_frequency == pytest.approx(4.2, abs=0.0125)
     assert centre.linear_frequency is None and "no excitation" in centre.note
 
 
 def test_an_excited_stable_run_is_centred_on_the_linear_mode() -> None:
-    centre = band_centre(BandRule(None, True, STABLE), 0.4)
+    centre = band_centre(BandRule(None, True, STABLE), T, TRACK_AND_HUNT)
     assert (centre.frequency, centre.source) == (4.95, CentreSource.LINEAR_MODE)
-    assert centre.peak_frequency == 0.4 and centre.linear_growth_rate == -0.81
+    assert centre.peak_frequency == pytest.approx(0.4, abs=0.0125)  # the track's
+    assert centre.linear_growth_rate == -0.81
     assert centre.note.startswith("f0 = 4.95 Hz, least-damped hunting mode of the linear model")
 
 
-def test_an_excited_run_whose_linear_mode_grows_is_centred_on_its_peak() -> None:
-    centre = band_centre(BandRule(None, True, GROWING), 4.1)
-    assert (centre.frequency, centre.source) == (4.1, CentreSource.SPECTRAL_PEAK)
-    assert centre.linear_frequency == 4.0 and "the run hunts" in centre.note
+def test_a_growing_linear_mode_centres_the_band_on_the_hunting_peak_not_the_track_s() -> None:
+    """v's largest line is the track's 0.4 Hz (3 mm); the hunting at 4.1 Hz (0.2 mm) is the
+    largest within half to twice the growing linear mode's 4.0 Hz."""
+    centre = band_centre(BandRule(None, True, GROWING), T, TRACK_AND_HUNT)
+    assert centre.source is CentreSource.SPECTRAL_PEAK
+    assert centre.frequency == pytest.approx(4.1, abs=0.0125)
+    assert centre.peak_frequency == pytest.approx(0.4, abs=0.0125)
+    assert centre.linear_frequency == 4.0
+    assert "within 2-8 Hz" in centre.note and "the run hunts" in centre.note
 
 
 def test_without_a_linear_mode_the_peak_is_taken_and_the_note_says_why() -> None:
-    centre = band_centre(BandRule(None, True, None, "no eigenvalue in the band"), 0.5)
-    assert (centre.frequency, centre.source) == (0.5, CentreSource.SPECTRAL_PEAK)
+    centre = band_centre(BandRule(None, True, None, "no eigenvalue in the band"), T, TRACK_AND_HUNT)
+    assert centre.source is CentreSource.SPECTRAL_PEAK
+    assert centre.frequency == pytest.approx(0.4, abs=0.0125)
     assert "no eigenvalue in the band" in centre.note
 
 
@@ -175,3 +188,34 @@ def test_a_hunting_run_near_the_critical_speed_is_centred_on_its_peak(flange: bo
     assert out["en14363_frequency_source"] == "spectral_peak"
     assert out["en14363_frequency"] == out["en14363_peak_frequency"]
     assert out["en14363_frequency"] == pytest.approx(rule.linear.frequency, rel=0.03)
+
+
+@pytest.mark.slow
+def test_an_s1002_wheelset_hunting_on_irregular_track_is_centred_on_its_cycle() -> None:
+    """S1002 on UIC60 at 30 m/s, above its linear critical speed (22.7 m/s): on irregular
+    track (German low, seed 2, as ``simulate --irregularity german:low --seed 2``) v's largest
+    line is the track's (0.3 Hz), the linear mode (5.10 Hz) grows, and f0 is
+    v's peak within 2.55-10.2 Hz, the limit cycle's frequency: that of the same wheelset's
+    cycle on perfect track from a 3 mm offset (3.96 Hz, 1.8 mm) within 5 % (measured 3.0 %
+    over the 4 s record)."""
+    from wheelset_mj.analysis.signals import dominant_frequency
+    from wheelset_mj.config.params import load_params
+    from wheelset_mj.sim.simulation import Simulation
+    from wheelset_mj.track.source import irregularity_from_text
+
+    params, speed, duration = load_params("s1002_uic60").with_support("track"), 30.0, 4.0
+    free = Simulation(params, speed).run(duration, initial_lateral=3e-3)
+    tail = free.time > 1.0
+    cycle = dominant_frequency(free.time[tail], free.lateral[tail])
+    track = irregularity_from_text("german:low", 2, speed * duration)  # simulate's track
+    sim = Simulation(params, speed, irregularity=track)
+    result = sim.run(duration)
+    n = result.time.size
+    rule = simulation_rule(sim)
+    out = summary_indices(
+        result, params, record=np.asarray(sim.samples.wheels[:n]), flange=False, rule=rule
+    )
+    assert rule.linear is not None and rule.linear.growth_rate > 0.0
+    assert out["en14363_frequency_source"] == "spectral_peak"
+    assert out["en14363_peak_frequency"] < 1.0  # the track's long wavelengths
+    assert cycle is not None and out["en14363_frequency"] == pytest.approx(cycle, rel=0.05)

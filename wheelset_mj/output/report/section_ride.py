@@ -179,7 +179,8 @@ def render(record: RideSectionRecord, figure_names: dict[str, str]) -> str:
         "at the run's speed on its own support (track, or rollers of that radius): the runs "
         "are excited by the track, so the lateral displacement's spectral peak is the "
         "track's long wavelengths, not a hunting frequency (where the linear mode grows, the "
-        "run hunts and its spectral peak is taken; docs/TRACK_IRREGULARITIES.md).",
+        "run hunts and its spectral peak within half to twice the mode's frequency is taken; "
+        "docs/TRACK_IRREGULARITIES.md).",
     ]
     for v in record.vehicles:
         title = "the single wheelset" if v.vehicle == "wheelset" else f"the {v.vehicle}"
