@@ -175,9 +175,10 @@ def linear_mode(
 
 def simulation_rule(sim: Any, user: float | None = None, check_rollers: bool = True) -> BandRule:
     """The ``BandRule`` of a ``Simulation`` ``sim``'s run: excited when it has an irregularity
-    or out-of-roundness (``sim.excitation``, ``sim.roundness``); then (without ``user``) its
-    linear hunting mode at its speed, support and kinematics (``linear_mode``), or the reason
-    there is none."""
+    or out-of-roundness (``sim.excitation``, ``sim.roundness``; a curve alone is not); then
+    (without ``user``) its linear hunting mode at its speed (the initial one, ``sim.speed``,
+    where the speed follows the longitudinal dynamics), support and kinematics, without the
+    curve or the excitation (``linear_mode``), or the reason there is none."""
     excited = getattr(sim, "excitation", None) is not None or (
         getattr(sim, "roundness", None) is not None
     )
