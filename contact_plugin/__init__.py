@@ -85,9 +85,6 @@ if TYPE_CHECKING:
     from contact_plugin.errors import parse_choice as parse_choice
     from contact_plugin.errors import require_finite as require_finite
     from contact_plugin.errors import require_positive as require_positive
-    from contact_plugin.geometry.contact import MODEL_EXACT as MODEL_EXACT
-    from contact_plugin.geometry.contact import MODEL_PAPER as MODEL_PAPER
-    from contact_plugin.geometry.contact import GeometryModel as GeometryModel
     from contact_plugin.geometry.contact import SteadyRolling as SteadyRolling
     from contact_plugin.geometry.contact import constrained_pose as constrained_pose
     from contact_plugin.geometry.contact import effective_coefficients as effective_coefficients
@@ -97,6 +94,9 @@ if TYPE_CHECKING:
     from contact_plugin.geometry.contact import steady_rolling as steady_rolling
     from contact_plugin.geometry.exact import GeometryOut as GeometryOut
     from contact_plugin.geometry.exact import GeometryParam as GeometryParam
+    from contact_plugin.geometry.models import MODEL_EXACT as MODEL_EXACT
+    from contact_plugin.geometry.models import MODEL_PAPER as MODEL_PAPER
+    from contact_plugin.geometry.models import GeometryModel as GeometryModel
     from contact_plugin.geometry.nominal_patch import nominal_contact as nominal_contact
     from contact_plugin.geometry.nominal_patch import nominal_spin as nominal_spin
     from contact_plugin.geometry.paper import paper_coefficients as paper_coefficients
@@ -131,8 +131,6 @@ if TYPE_CHECKING:
     from contact_plugin.geometry.support_motion import pack_motion as pack_motion
     from contact_plugin.mechanics.creep import CreepForceModel as CreepForceModel
     from contact_plugin.mechanics.creep import CreepForces as CreepForces
-    from contact_plugin.mechanics.creep import CreepLaw as CreepLaw
-    from contact_plugin.mechanics.creep import CreepModel as CreepModel
     from contact_plugin.mechanics.creep import make_creep_model as make_creep_model
     from contact_plugin.mechanics.exact.solver import exact_rolling as exact_rolling
     from contact_plugin.mechanics.fastrip import fastrip_ref as fastrip_ref
@@ -149,6 +147,10 @@ if TYPE_CHECKING:
     from contact_plugin.mechanics.kalker import kalker_coefficients as kalker_coefficients
     from contact_plugin.mechanics.kalker import kalker_coefficients_nb as kalker_coefficients_nb
     from contact_plugin.mechanics.kalker import linear_creep_forces_nb as linear_creep_forces_nb
+    from contact_plugin.mechanics.law_names import FASTSIM_VARIANT_NAMES as FASTSIM_VARIANT_NAMES
+    from contact_plugin.mechanics.law_names import POLACH_SET_NAMES as POLACH_SET_NAMES
+    from contact_plugin.mechanics.law_names import CreepLaw as CreepLaw
+    from contact_plugin.mechanics.law_names import CreepModel as CreepModel
     from contact_plugin.mechanics.polach import POLACH_1999 as POLACH_1999
     from contact_plugin.mechanics.polach import POLACH_DRY as POLACH_DRY
     from contact_plugin.mechanics.polach import POLACH_SETS as POLACH_SETS
@@ -229,9 +231,9 @@ _FACE: dict[str, tuple[str, str]] = {
     "wheel_forces_ref": ("contact_plugin.component.forces", "wheel_forces_ref"),
     "ContactOut": ("contact_plugin.component.profile_law", "ContactOut"),
     "N_CONTACT_OUTPUTS": ("contact_plugin.component.profile_law", "N_CONTACT_OUTPUTS"),
-    "GeometryModel": ("contact_plugin.geometry.contact", "GeometryModel"),
-    "MODEL_EXACT": ("contact_plugin.geometry.contact", "MODEL_EXACT"),
-    "MODEL_PAPER": ("contact_plugin.geometry.contact", "MODEL_PAPER"),
+    "GeometryModel": ("contact_plugin.geometry.models", "GeometryModel"),
+    "MODEL_EXACT": ("contact_plugin.geometry.models", "MODEL_EXACT"),
+    "MODEL_PAPER": ("contact_plugin.geometry.models", "MODEL_PAPER"),
     "SteadyRolling": ("contact_plugin.geometry.contact", "SteadyRolling"),
     "constrained_pose": ("contact_plugin.geometry.contact", "constrained_pose"),
     "effective_coefficients": ("contact_plugin.geometry.contact", "effective_coefficients"),
@@ -270,10 +272,12 @@ _FACE: dict[str, tuple[str, str]] = {
     "solve_pose": ("contact_plugin.geometry.profiles.kinematics", "solve_pose"),
     "wheelset_contacts": ("contact_plugin.geometry.profiles.kinematics", "wheelset_contacts"),
     "profile_constrained_pose": ("contact_plugin.geometry.profiles.kinematics", "constrained_pose"),
-    "CreepModel": ("contact_plugin.mechanics.creep", "CreepModel"),
+    "CreepModel": ("contact_plugin.mechanics.law_names", "CreepModel"),
     "CreepForceModel": ("contact_plugin.mechanics.creep", "CreepForceModel"),
     "CreepForces": ("contact_plugin.mechanics.creep", "CreepForces"),
-    "CreepLaw": ("contact_plugin.mechanics.creep", "CreepLaw"),
+    "CreepLaw": ("contact_plugin.mechanics.law_names", "CreepLaw"),
+    "FASTSIM_VARIANT_NAMES": ("contact_plugin.mechanics.law_names", "FASTSIM_VARIANT_NAMES"),
+    "POLACH_SET_NAMES": ("contact_plugin.mechanics.law_names", "POLACH_SET_NAMES"),
     "make_creep_model": ("contact_plugin.mechanics.creep", "make_creep_model"),
     "CreepCoefficients": ("contact_plugin.mechanics.kalker", "CreepCoefficients"),
     "creep_coefficients": ("contact_plugin.mechanics.kalker", "creep_coefficients"),
@@ -320,6 +324,7 @@ __all__ = [
     "DRIVE_THETA_REF0",
     "DriveSlot",
     "FASTSIM_VARIANTS",
+    "FASTSIM_VARIANT_NAMES",
     "FlangeParams",
     "GeometryModel",
     "GeometryOut",
@@ -335,6 +340,7 @@ __all__ = [
     "POLACH_1999",
     "POLACH_DRY",
     "POLACH_SETS",
+    "POLACH_SET_NAMES",
     "POLACH_WET",
     "PROFILE_KEYS",
     "PairSlot",

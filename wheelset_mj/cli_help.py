@@ -1,9 +1,11 @@
 """``wheelset-mj COMMAND --help`` from a cache, so that it is as quick as ``--version``.
 
-A command's full parser needs its module, and most command modules import the model stack
-(numba, scipy, mujoco: 1-4 s) to take their choices from the Enums. The help text depends only
-on the installed code and the terminal's width, so the first ``COMMAND --help`` builds the
-parser, prints its help and keeps the text in ``$XDG_CACHE_HOME/wheelset_mj/help`` (default
+A command's full parser needs its module; building it imports neither numba, scipy nor mujoco
+(the Enums its choices come from live in numba-free modules, ``contact_plugin.mechanics.
+law_names`` and ``contact_plugin.geometry.models``; a command imports its model stack when it
+runs; tests/wheelset_mj/test_cli_lazy.py holds this), so a first ``COMMAND --help`` takes about
+0.2-0.4 s. The help text depends only on the installed code and the terminal's width, so the
+first ``COMMAND --help`` also keeps the text in ``$XDG_CACHE_HOME/wheelset_mj/help`` (default
 ``~/.cache``); later calls print the kept text without importing the command. The key is the
 package version, a digest of every source file's size and modification time (``wheelset_mj``
 and ``contact_plugin``: an edit or a reinstall makes a new key) and the width.

@@ -30,7 +30,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import Enum
 
 import numpy as np
 
@@ -46,6 +45,7 @@ from contact_plugin.geometry.exact import (
     spin_free_frame,
     write_contact_frame,
 )
+from contact_plugin.geometry.models import MODEL_EXACT, MODEL_KNIFE_EDGE, MODEL_PAPER, GeometryModel
 from contact_plugin.geometry.paper import PaperCoefficients, paper_coefficients
 from contact_plugin.kernel_cache import njit
 from contact_plugin.records import ContactParams
@@ -72,27 +72,6 @@ __all__ = [
     "SteadyRolling",
     "steady_rolling",
 ]
-
-MODEL_EXACT = 0
-MODEL_PAPER = 1
-MODEL_KNIFE_EDGE = 2  # conical wheels on knife-edge rails (knife_edge_contact_kernel)
-
-
-class GeometryModel(Enum):
-    """Which contact geometry and kinematics to use."""
-
-    EXACT = "exact"
-    PAPER = "paper"
-    KNIFE_EDGE = "knife-edge"
-
-    @property
-    def code(self) -> int:
-        """The integer flag the numba entry point takes."""
-        return {
-            GeometryModel.EXACT: MODEL_EXACT,
-            GeometryModel.PAPER: MODEL_PAPER,
-            GeometryModel.KNIFE_EDGE: MODEL_KNIFE_EDGE,
-        }[self]
 
 
 def pack_geometry(params: ContactParams) -> np.ndarray:

@@ -57,6 +57,27 @@ def test_version_and_help_import_neither_mujoco_nor_numba():
         assert out.stdout.strip().splitlines()[-1] == "[]", (flag, out.stdout, out.stderr)
 
 
+def test_building_any_command_parser_imports_neither_mujoco_nor_numba():
+    """Every command's full parser (its options, choices from the Enums) is built without the
+    model stack, so a first ``COMMAND --help`` (no help cache yet) is as quick as ``--help``:
+    in one fresh process, each command's parser in turn, the heavy modules checked after each
+    (the first command that pulls one in is named)."""
+    probe = (
+        "import sys\n"
+        "from wheelset_mj.cli import _help\n"
+        "from wheelset_mj.commands import COMMAND_SUMMARIES\n"
+        "for command, _ in COMMAND_SUMMARIES.values():\n"
+        "    text = _help(command)\n"
+        "    heavy = sorted(m for m in ('mujoco', 'numba', 'scipy') if m in sys.modules)\n"
+        "    print(command, str(text).startswith('usage: wheelset-mj ' + command), heavy)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True)
+    rows = out.stdout.strip().splitlines()
+    assert len(rows) == len(COMMAND_SUMMARIES), out.stderr
+    for row in rows:
+        assert row.endswith(" True []"), row
+
+
 @pytest.mark.slow
 def test_every_command_help_is_quick_after_its_first_call(tmp_path):
     """``COMMAND --help`` is printed from the help cache after its first call: the same text

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from enum import Enum
 
 import numpy as np
 
@@ -31,6 +30,7 @@ from contact_plugin import (
     nominal_contact,
     nominal_spin,
 )
+from wheelset_mj.analysis.creep_axis import CreepAxis
 from wheelset_mj.analysis.paper_tables import (
     PAPER_BOGIE_MASS,
     TABLES_CREEPAGE,
@@ -52,14 +52,6 @@ __all__ = [
 ]
 
 EXACT_REFERENCE_GRID = (40, 40)  # exact solver strips for the reference (~0.5 % of converged)
-
-
-class CreepAxis(Enum):
-    """Which creepage a creep curve sweeps."""
-
-    X = "x"  # vx [-]
-    Y = "y"  # vy [-]
-    SPIN = "spin"  # phi [1/m]
 
 
 @dataclass(frozen=True)

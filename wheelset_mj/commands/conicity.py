@@ -5,15 +5,8 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from wheelset_mj.analysis.profile_geometry import (
-    ConicityResult,
-    equivalent_conicity,
-    profile_setup,
-)
 from wheelset_mj.atomic import distinct_targets
 from wheelset_mj.commands.common import (
     add_force_argument,
@@ -22,6 +15,11 @@ from wheelset_mj.commands.common import (
     params_from_args,
 )
 from wheelset_mj.errors import ParameterError
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from wheelset_mj.analysis.profile_geometry import ConicityResult
 
 METHOD = (
     "Klingel: wavelength L of d2y/dx2 = -Delta_r(y) / (2 e0 r0) from y = A, y' = 0; "
@@ -52,6 +50,8 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
 
 def parse_amplitudes(text: str) -> np.ndarray:
     """``LO:HI:STEP`` [m] -> the amplitudes from LO to HI inclusive."""
+    import numpy as np
+
     parts = text.split(":")
     try:
         lo, hi, step = (float(x) for x in parts)
@@ -89,6 +89,8 @@ def payload(result: ConicityResult, support: str) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Print the conicity table (or JSON with ``--json``); write the figures asked for."""
+    from wheelset_mj.analysis.profile_geometry import equivalent_conicity, profile_setup
+
     checked_output(args, "plot", "--plot", default_name="conicity.png")
     checked_output(args, "map", "--map", default_name="conicity_map.png")
     if args.plot and args.map:

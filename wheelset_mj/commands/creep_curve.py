@@ -5,12 +5,10 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from contact_plugin import CreepLaw, make_creep_model, nominal_contact
-from wheelset_mj.analysis.creep_laws import CreepAxis, CurvePoint, creep_curve
+from contact_plugin import CreepLaw
+from wheelset_mj.analysis.creep_axis import CreepAxis
 from wheelset_mj.commands.common import (
     add_force_argument,
     checked_output,
@@ -19,6 +17,11 @@ from wheelset_mj.commands.common import (
 )
 from wheelset_mj.commands.patch import add_law_arguments, law_from_args
 from wheelset_mj.errors import ScenarioError
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    from wheelset_mj.analysis.creep_laws import CurvePoint
 
 MAX_POINTS = 2000
 
@@ -63,6 +66,8 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
 
 def parse_range(text: str) -> np.ndarray:
     """LO:HI:STEP -> the values LO, LO + STEP, ..., up to HI inclusive (ScenarioError if bad)."""
+    import numpy as np
+
     parts = text.split(":")
     try:
         lo, hi, step = (float(v) for v in parts)
@@ -91,6 +96,9 @@ def _points(pts: list[CurvePoint]) -> list[dict[str, float]]:
 
 def run(args: argparse.Namespace) -> int:
     """Compute and print (and plot) the curve."""
+    from contact_plugin import make_creep_model, nominal_contact
+    from wheelset_mj.analysis.creep_laws import creep_curve
+
     checked_output(args, "plot", "--plot", default_name="creep_curve.png")
     from wheelset_mj.commands.common import range_list
 

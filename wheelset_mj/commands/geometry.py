@@ -4,14 +4,17 @@ constrained pose, as text or JSON."""
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from contact_plugin import GeometryModel, SteadyRolling, steady_rolling
-from wheelset_mj.analysis.profile_geometry import PoseContacts, pose_contacts
+from contact_plugin import GeometryModel
 from wheelset_mj.commands.common import dump_json, params_from_args
 from wheelset_mj.commands.option_bounds import check_pose
 from wheelset_mj.config.scenario import VALID_KINEMATICS
 from wheelset_mj.errors import NumericalError, ScenarioError
+
+if TYPE_CHECKING:
+    from contact_plugin import SteadyRolling
+    from wheelset_mj.analysis.profile_geometry import PoseContacts
 
 
 def register(sub: Any, parent: argparse.ArgumentParser) -> None:
@@ -173,6 +176,9 @@ def _table(state: SteadyRolling, support: str) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Print the steady-rolling contact state (table, or JSON with ``--json``)."""
+    from contact_plugin import steady_rolling
+    from wheelset_mj.analysis.profile_geometry import pose_contacts
+
     params = params_from_args(args)
     check_pose(params, args.lateral, args.yaw, args.longitudinal)  # the flange's range
     if params.profiles is not None:

@@ -3,25 +3,14 @@
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from contact_plugin import (
-    FASTSIM_VARIANTS,
-    POLACH_SETS,
-    CreepForceModel,
-    CreepLaw,
-    CreepModel,
-    build_contact_setup,
-    creep_law_ref,
-    make_creep_model,
-    make_variant_law,
-    nominal_contact,
-    nominal_spin,
-    require_finite,
-)
-from wheelset_mj.analysis.paper_tables import TABLES_CREEPAGE
+from contact_plugin import FASTSIM_VARIANT_NAMES, POLACH_SET_NAMES, CreepLaw, require_finite
 from wheelset_mj.commands.common import dump_json, params_from_args
 from wheelset_mj.commands.option_bounds import check_creepages, check_grid, check_normal_load
+
+if TYPE_CHECKING:
+    from contact_plugin import CreepForceModel
 
 CREEP_TABLE_FILE = ("tables", "creep_table.npz")
 PRESCRIBED_LAWS = ("linear", "vermeulen-johnson")  # the laws that use a set's coefficients
@@ -60,7 +49,7 @@ def add_law_arguments(p: argparse.ArgumentParser) -> None:
     """The creep-law options shared by ``patch`` and ``creep-curve``."""
     p.add_argument(
         "--model",
-        choices=[m.value for m in CreepLaw] + list(FASTSIM_VARIANTS),
+        choices=[m.value for m in CreepLaw] + list(FASTSIM_VARIANT_NAMES),
         default="fastsim",
         help="creep-force law (default: fastsim; exact is Kalker's exact theory, slow; "
         "fastsim-weighted, -elliptic, -weighted-elliptic: FASTSIM's variants; fastrip: "
@@ -76,7 +65,7 @@ def add_law_arguments(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--polach-set",
-        choices=sorted(POLACH_SETS),
+        choices=sorted(POLACH_SET_NAMES),
         default="dry",
         help="Polach 2005 parameter set k_A, k_S, A, B (default: dry)",
     )
@@ -94,10 +83,12 @@ def law_from_args(
 ) -> CreepForceModel:
     """The creep law the options select (the table law reads the shipped table). ``--grid``
     is bounded (``option_bounds.check_grid``; the exact solver's bound with ``--compare-exact``)."""
+    from contact_plugin import POLACH_SETS, make_creep_model, make_variant_law
+
     check_grid(args.model, args.grid)
     if getattr(args, "compare_exact", False):
         check_grid("exact", args.grid)
-    if args.model in FASTSIM_VARIANTS:
+    if args.model in FASTSIM_VARIANT_NAMES:
         return make_variant_law(
             args.model, youngs_modulus, poisson_ratio, grid=(args.grid[0], args.grid[1])
         )
@@ -146,6 +137,15 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Compute and print the patch and forces."""
+    from contact_plugin import (
+        CreepModel,
+        build_contact_setup,
+        creep_law_ref,
+        nominal_contact,
+        nominal_spin,
+    )
+    from wheelset_mj.analysis.paper_tables import TABLES_CREEPAGE
+
     params = params_from_args(args)
     check_normal_load(args.normal_load)
     patch, co = nominal_contact(params, args.normal_load)

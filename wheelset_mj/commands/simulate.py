@@ -6,12 +6,9 @@ import argparse
 import math
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from contact_plugin import POLACH_SETS
-from wheelset_mj.analysis.signals import run_frequency
+from contact_plugin import POLACH_SET_NAMES
 from wheelset_mj.atomic import distinct_targets
 from wheelset_mj.commands.common import dump_json
 from wheelset_mj.commands.exit_codes import EXIT_CODES_HELP
@@ -27,7 +24,10 @@ from wheelset_mj.config.scenario import (
 from wheelset_mj.config.units import parse_speed
 from wheelset_mj.errors import ScenarioError
 from wheelset_mj.sim import signals
-from wheelset_mj.sim.result import RunStatus
+from wheelset_mj.sim.status import RunStatus
+
+if TYPE_CHECKING:
+    import numpy as np
 
 EXIT_CODES = {
     RunStatus.COMPLETED: 0,
@@ -64,7 +64,7 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument("--creep-model", choices=VALID_CREEP_MODELS)
     p.add_argument(
         "--polach-set",
-        choices=sorted(POLACH_SETS),
+        choices=sorted(POLACH_SET_NAMES),
         default="dry",
         help="Polach 2005 parameter set k_A, k_S, A, B with --creep-model polach (default: dry)",
     )
@@ -247,6 +247,8 @@ def _speed_arg(text: str) -> float:
 def _frequency_summary(time: np.ndarray, lateral: np.ndarray) -> dict[str, Any]:
     """``dominant_frequency`` [Hz] with the method that found it (``signals.run_frequency``:
     a damped-sine fit, a limit cycle, or the spectral peak) and the fitted growth rate [1/s]."""
+    from wheelset_mj.analysis.signals import run_frequency
+
     found = run_frequency(time, lateral)
     return {
         "dominant_frequency": found.frequency,
@@ -267,6 +269,8 @@ def _indices_summary(sim: Any, result: Any, params: Any, flange: bool) -> dict[s
     dominant contact's, so ``t_gamma_mean`` is the summed creep force times the dominant
     contact's creepage (exact while each wheel has one contact), and ``t_gamma_method`` says so.
     """
+    import numpy as np
+
     from wheelset_mj.analysis.indices import summary_indices, wheelset_indices
     from wheelset_mj.sim.samples import SampleBuffers
     from wheelset_mj.sim.vehicle_series import VehicleSamples
@@ -335,6 +339,8 @@ def _comfort(sim: Any, floor: Any) -> dict[str, Any]:
 def summary(result: Any, paths: dict[str, str]) -> dict[str, Any]:
     """The JSON summary of a run (SI units). ``samples``: samples the run kept (written to the
     outputs); ``samples_in_summary``: those the statistics use (fewer with ``--stream``)."""
+    import numpy as np
+
     n = result.time.size
     tail = slice(int(0.8 * n), n) if n else slice(0, 0)
     lateral = result.lateral
@@ -369,6 +375,8 @@ def versioned(payload: dict[str, Any], result: Any, params: Any) -> dict[str, An
     """``payload`` under its schema name (``wheelset_mj.output.json_schema``), with the unit of
     every key, the parameter set's name and content hash, and the ``wheels`` block (per wheel
     label its mean normal force [N])."""
+    import numpy as np
+
     from wheelset_mj.output.json_schema import SIMULATE_SCHEMA, SIMULATE_UNITS, params_provenance
 
     normal = result.wheels["normal_force"]
@@ -389,6 +397,8 @@ def vehicle_summary(metadata: dict[str, Any]) -> dict[str, float]:
     """With ``--vehicle-mass-per-axle``: ``vehicle_speed_start`` / ``_end`` [m/s] and
     ``vehicle_impulse`` [N s] (sum of the wheels' longitudinal contact forces x dt over the
     samples summarised); empty elsewhere."""
+    import numpy as np
+
     impulse = metadata.get("vehicle_impulse")
     speeds = metadata.get("speed")
     if impulse is None or speeds is None or np.size(speeds) == 0:
@@ -434,6 +444,8 @@ def _set_axle_torque(sim: Any, torque: float) -> None:
 def roller_summary(metadata: dict[str, Any]) -> dict[str, float]:
     """On a driven rig: ``roller_speed_min`` / ``_max`` [rad/s] (about +y, both rollers, all
     samples) and ``roller_torque_rms`` [N m] (all motors); empty elsewhere."""
+    import numpy as np
+
     speeds = metadata.get("roller_speed")
     if speeds is None or np.size(speeds) == 0:
         return {}
@@ -488,6 +500,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from contact_plugin import POLACH_SETS
     from wheelset_mj.commands.common import (
         is_general_vehicle,
         resolve_out,

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from wheelset_mj.analysis.paper_tables import paper_tables, tables_markdown
 from wheelset_mj.atomic import write_text
 from wheelset_mj.commands.common import (
     add_force_argument,
@@ -36,6 +35,8 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print or write the tables (``--support`` is ignored: each table shows both)."""
+    from wheelset_mj.analysis.paper_tables import paper_tables, tables_markdown
+
     resolve_out(args, "tables", TABLES_FILES, legacy={".md": "--md"})
     checked_output(args, "md", "--md", inputs=(args.params,))
     text = tables_markdown(paper_tables(params_from_args(args)))

@@ -11,18 +11,17 @@ from __future__ import annotations
 
 import argparse
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from contact_plugin import WheelOut
 from wheelset_mj.commands.common import (
     add_vehicle_arguments,
     dump_json,
     vehicle_params_from_args,
 )
 from wheelset_mj.errors import ScenarioError
-from wheelset_mj.sim.simulation import Simulation
+
+if TYPE_CHECKING:
+    from wheelset_mj.sim.simulation import Simulation
 
 
 def register(sub: Any, parent: argparse.ArgumentParser) -> None:
@@ -51,6 +50,11 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Open the viewer (blocking until it is closed), or step headless with ``--no-window``."""
+    import numpy as np
+
+    from contact_plugin import WheelOut
+    from wheelset_mj.sim.simulation import Simulation
+
     vehicle, params = vehicle_params_from_args(args)
     sim = Simulation(
         params, speed=args.speed, creep_model=args.creep_model, kinematics=args.kinematics,

@@ -16,11 +16,13 @@ from __future__ import annotations
 
 import math
 import re
-
-import numpy as np
-from numpy.typing import NDArray
+from typing import TYPE_CHECKING
 
 from wheelset_mj.errors import ScenarioError
+
+if TYPE_CHECKING:  # numpy only where a range is built: parsing one value imports it not
+    import numpy as np
+    from numpy.typing import NDArray
 
 KMH = 1.0 / 3.6  # 1 km/h in m/s
 UNITS = {"m/s": 1.0, "mps": 1.0, "km/h": KMH, "kmh": KMH, "kph": KMH}
@@ -174,6 +176,8 @@ def range_count(lo: float, hi: float, step: float) -> int:
 def inclusive_range(lo: float, hi: float, step: float) -> NDArray[np.float64]:
     """The grid ``lo, lo + step, ...`` of ``range_count`` points, with ``hi`` appended when
     the last point falls short of it by more than 1e-9 steps: HI is always included."""
+    import numpy as np
+
     grid = lo + step * np.arange(range_count(lo, hi, step), dtype=np.float64)
     if grid[-1] < hi - 1e-9 * step:
         grid = np.append(grid, hi)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from enum import Enum
 from pathlib import Path
 from typing import Any
 
@@ -12,18 +11,7 @@ import numpy as np
 from contact_plugin import WheelOut
 from wheelset_mj.atomic import write_with
 from wheelset_mj.dofs import Dof
-
-
-class RunStatus(Enum):
-    """How a run ended."""
-
-    COMPLETED = "completed"
-    DIVERGED = "diverged"
-    DERAILED = "derailed"
-    INTERRUPTED = "interrupted"
-    FAILED = "failed"  # an output could not be written (disk full, ...): the run was stopped
-    SLIDING = "sliding"  # a wheel in gross sliding under axle/roller torque (sim.sliding)
-
+from wheelset_mj.sim.status import RunStatus
 
 WHEEL_SERIES = (
     ("normal_force", WheelOut.N),  # N [N], on the wheel along the contact normal
