@@ -19,6 +19,7 @@ import importlib
 import os
 import sys
 from collections.abc import Sequence
+from typing import Any
 
 from wheelset_mj.cli_help import cached_help, help_request
 from wheelset_mj.commands import COMMAND_MODULES, COMMAND_SUMMARIES
@@ -26,6 +27,21 @@ from wheelset_mj.sim import signals
 
 EXIT_USAGE = 2
 EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser, except that its help and version text reaches stdout or fails
+    loudly: argparse drops an ``OSError`` on writing it, so ``COMMAND --help`` into a closed
+    pipe exited 0; here the ``BrokenPipeError`` reaches ``main`` (one line, exit 141, as every
+    other output). Messages to stderr keep argparse's behaviour. Sub-command parsers are of
+    this class too (argparse's ``add_subparsers`` uses the parent's class)."""
+
+    def _print_message(self, message: str, file: Any = None) -> None:
+        if not message or file is not sys.stdout:
+            super()._print_message(message, file)
+            return
+        file.write(message)
+        file.flush()
 
 
 def package_version() -> str:
@@ -42,7 +58,7 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     others listed by name and help (``COMMAND_SUMMARIES``) without importing them."""
     from wheelset_mj.commands.exit_codes import EXIT_CODES_HELP
 
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="wheelset-mj",
         description="Railway wheelset on tangent track vs a roller rig (MuJoCo + Kalker).",
         epilog=EXIT_CODES_HELP + "\n  other commands: 0 done, 2 bad input, 130 interrupted",

@@ -2,7 +2,8 @@
 or prints them: a truncated, empty, random, bit-flipped, text or foreign (someone else's
 rerun) ``.rrd`` to ``export`` and ``spectrum``, a binary or NUL-bearing CSV to ``spectrum`` and
 ``simulate --irregularity``: one line and exit 2, never a traceback, nothing written. A closed
-stdout (``... | head -c 0``) under every command that prints a lot: one line, exit 141."""
+stdout (``... | head -c 0``) under every command that prints a lot, and under ``--help`` and
+``--version`` (argparse's own printing, and the help cache's): one line, exit 141."""
 
 from __future__ import annotations
 
@@ -115,3 +116,31 @@ def test_a_closed_stdout_is_141_on_every_printer(argv):
     err = proc.stderr.read().decode()
     assert proc.wait(timeout=300) == 141, err
     assert "broken pipe" in one_line_error(err)
+
+
+HELP_REQUESTS = [["--help"], ["--version"], ["simulate", "--help"], ["params", "-h"]]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("argv", HELP_REQUESTS, ids=[" ".join(a) for a in HELP_REQUESTS])
+def test_a_closed_stdout_is_141_under_help_and_version(argv, tmp_path):
+    """argparse drops an error on writing its help (it exited 0): help and version into a
+    closed pipe end as every other output, without the help cache, on the call that fills it
+    and on the one that reads it."""
+    fresh = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}
+    envs = {
+        "no cache": {**fresh, "WHEELSET_MJ_NO_HELP_CACHE": "1"},
+        "cache filled": fresh,
+        "cache read": fresh,
+    }
+    for name, env in envs.items():
+        proc = subprocess.Popen(
+            [*CLI, *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env
+        )
+        assert proc.stdout is not None and proc.stderr is not None
+        proc.stdout.close()  # the reader went away before the first byte
+        err = proc.stderr.read().decode()
+        assert proc.wait(timeout=60) == 141, (name, err)
+        assert "broken pipe" in one_line_error(err), name
+    if len(argv) == 2 and argv[0] != "--help":  # the failed calls still kept the help
+        assert list(tmp_path.glob(f"wheelset_mj/help/*/{argv[0]}.txt"))
