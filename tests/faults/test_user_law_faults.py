@@ -1,8 +1,8 @@
 """A user creep law that raises ends the run as "failed", naming the law and the exception,
 through the native kernel and its Python reference (``compiled=False``); ``step`` raises; the
 exception is not printed as numba's "Exception ignored" traceback; an unraisable exception of
-anything else still reaches the previous hook. A law returning NaN is named as the cause of the
-divergence (tests/wheelset_mj/test_api.py)."""
+anything else still reaches the previous hook. A law returning NaN fails the run the same way,
+naming its first NaN output and the inputs (tests/wheelset_mj/test_api.py)."""
 
 from __future__ import annotations
 

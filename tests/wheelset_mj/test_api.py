@@ -5,6 +5,7 @@ per run; a user law's non-finite force named; the kept vertical joint under a sp
 from __future__ import annotations
 
 import math
+import re
 import subprocess
 import sys
 
@@ -92,11 +93,19 @@ def test_creep_model_and_creep_law_together_are_refused():
         Simulation(load_params(), speed=30.0, creep_model="linear", creep_law=_nan_beyond_law())
 
 
-def test_a_user_law_returning_nan_is_named_as_the_cause():
-    sim = Simulation(load_params(), speed=30.0, creep_law=_nan_beyond_law())
+@pytest.mark.parametrize("compiled", [True, False], ids=["native", "reference"])
+def test_a_user_law_returning_nan_fails_the_run_naming_it(compiled):
+    """The law broke, not the dynamics: the run ends "failed" (as a law that raises), naming
+    the law, its first NaN output and the inputs it came from, which lie in the law's NaN
+    region (|vy| >= 1e-4, where its Ty is NaN)."""
+    sim = Simulation(load_params(), speed=30.0, creep_law=_nan_beyond_law(), compiled=compiled)
     result = sim.run(0.2, initial_lateral=3e-3)
-    assert result.status.value == "diverged"
+    assert result.status.value == "failed"
     assert "user creep law 'nan_beyond' returned a non-finite force (Ty = nan)" in result.message
+    found = re.search(r"vx = (\S+), vy = (\S+), spin", result.message)
+    assert found is not None, result.message
+    assert abs(float(found.group(2).rstrip(","))) >= 1.0e-4
+    assert abs(float(found.group(1).rstrip(","))) < 1.0  # a creepage, not a stray number
     vy = float(result.message.split("vy = ")[1].split(",")[0])
     assert abs(vy) >= 1.0e-4  # the input the law refused, as the message reports it
     sim.reset(initial_lateral=3e-3)

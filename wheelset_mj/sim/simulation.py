@@ -703,8 +703,9 @@ class Simulation:
                     warned = check_warnings(d, counts, t_start, self._warnings.counts())
                     if warned is not None:  # MuJoCo reset the state: keep nothing of it
                         status, message = RunStatus.DIVERGED, warned
-                        if before is not None:
-                            message = self._blame_user_law(before, stride) or message
+                        blamed = None if before is None else self._blame_user_law(before, stride)
+                        if blamed is not None:  # the law broke, not the dynamics: as a raise
+                            status, message = RunStatus.FAILED, blamed
                         break
                     self._evaluate()
                     if impulses is not None and speeds is not None and self.vehicle is not None:
@@ -726,6 +727,10 @@ class Simulation:
                         verdict = check_sliding(self.wheel_records, float(d.time), labels)
                     if verdict is not None:
                         status, message = verdict
+                        if status is RunStatus.DIVERGED and before is not None:
+                            blamed = self._blame_user_law(before, stride)
+                            if blamed is not None:
+                                status, message = RunStatus.FAILED, blamed
                         break
                     if self._stop_requested:
                         status, message = RunStatus.INTERRUPTED, self._stop_reason
@@ -915,8 +920,9 @@ class Simulation:
     def _blame_user_law(self, before: np.ndarray, n: int) -> str | None:
         """After a divergence in ``n`` steps from state ``before`` with a user creep law: replay
         them one at a time and, if the law returned a non-finite Tx, Ty or Mz on the way, the
-        message naming it and its inputs (None: the law was not the cause; an ``rk4`` substep
-        is not looked into). Run with the contact active."""
+        message naming it, the first such output and its inputs (None: the law was not the
+        cause; an ``rk4`` substep is not looked into). The run then ends "failed", as with a
+        law that raises: the law broke, not the dynamics. Run with the contact active."""
         law = self.setup.user_law
         assert law is not None
         self.state = before
@@ -935,7 +941,7 @@ class Simulation:
                         f"{labels[k]}, for vx = {row[WheelOut.VX]:.4g}, vy = "
                         f"{row[WheelOut.VY]:.4g}, spin = {row[WheelOut.SPIN]:.4g} 1/m, N = "
                         f"{row[WheelOut.N]:.4g} N; a creep law must return finite Tx, Ty and "
-                        "Mz for every input (the run diverged from it)"
+                        "Mz for every input, so the run stopped"
                     )
             mujoco.mj_step(self.model, self.data)
         return None
