@@ -17,6 +17,7 @@ AREAS: dict[str, str] = {
     "test_atomic_output_faults": "full disk",
     "test_recording_disk_faults": "full disk",
     "test_writer_faults": "full disk",
+    "test_report_sweep_disk_faults": "full disk",
     "test_sweep_faults": "killed workers",
     "test_stability_resume_faults": "killed workers",
     "test_creep_extremes": "numerics",
@@ -86,6 +87,9 @@ FAILURE_CLASSES: dict[str, str] = {
     ),
     "writers into an unwritable folder": (
         "test_writer_faults::test_a_writer_into_an_unwritable_folder_is_one_line_before_computing"
+    ),
+    "compare and bifurcation --out on a full disk": (
+        "test_report_sweep_disk_faults::test_bifurcation_out_on_a_full_disk_keeps_every_finished_run"
     ),
     "export on a full disk": (
         "test_atomic_output_faults::test_export_needs_force_and_survives_a_full_disk"

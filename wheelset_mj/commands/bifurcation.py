@@ -263,7 +263,8 @@ def run(args: argparse.Namespace) -> int:
         )
     code = EXIT_RUNS_FAILED if failed else 0
     if plot_path is not None:
-        plot_bifurcation(results_list, str(plot_path))
+        option = "--plot" if args.plot else "--out"
+        _plot(plot_bifurcation, results_list, plot_path, results, option)
     payloads = [r.to_dict() for r in results_list]
     for d in payloads:  # how the linear critical speed was found
         if vehicle is not None:  # the any-model linearisation with the runs' law
@@ -329,6 +330,24 @@ def _vehicle_options(
         crit = critical_speed(factory, grid, band=VEHICLE_BAND)
         linear = (crit.speed, crit.reason)
     return {"vehicle": vehicle, "linear": linear}
+
+
+def _plot(plot: Any, results_list: list[Any], path: Path, results: Any, option: str) -> None:
+    """The diagram; a disk that refuses it (full, gone) is one line naming ``option`` and the
+    file, and saying that a sweep's finished runs are kept in its results file and
+    ``--resume`` draws it without running them again."""
+    from wheelset_mj.atomic import OutputError
+
+    try:
+        plot(results_list, str(path))
+    except OutputError as exc:
+        text = f"{option} {str(exc).removeprefix('--plot ')}"
+        if results is not None:
+            text += (
+                f"; every run is kept in {results.path}: free space and run the same command "
+                "with --resume to draw it without running them again"
+            )
+        raise OutputError(text) from None
 
 
 def _writable_file(path: Path, option: str) -> Path:

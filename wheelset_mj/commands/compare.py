@@ -40,7 +40,35 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Write DIR/report.md with its figures and recordings; print where."""
+    """Write DIR/report.md with its figures and recordings; print where. A file the disk
+    refuses (full, gone) stops the report in one line naming it and the studies kept so far
+    (``_kept_studies``)."""
+    from wheelset_mj.atomic import OutputError
+
+    try:
+        return _run(args)
+    except OutputError as exc:
+        raise OutputError(f"compare --out {args.out}: {_kept_studies(exc, args.out)}") from None
+
+
+def _kept_studies(exc: Exception, out: str) -> str:
+    """The writer's message (its option dropped: the report's files are all ``--out``'s) and
+    how many finished studies ``out``'s study cache keeps for the next run to reuse."""
+    from pathlib import Path
+
+    from wheelset_mj.output.report.study_cache import FOLDER
+
+    text = str(exc).removeprefix("--plot ").removeprefix("--out ")
+    kept = len(list((Path(out) / FOLDER).glob("*.pkl")))
+    if kept:
+        text += (
+            f"; {kept} finished studies are kept in {Path(out) / FOLDER}: the same command "
+            "reuses them"
+        )
+    return text
+
+
+def _run(args: argparse.Namespace) -> int:
     from wheelset_mj.output.report.report import make_report, stderr_progress
 
     if is_general_vehicle(args):

@@ -11,6 +11,7 @@ uninterrupted sweep) and runs only the others; failed runs (status "failed") are
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 from collections.abc import Iterable
@@ -25,6 +26,7 @@ from wheelset_mj.analysis.hunting.runs import (
     outcome_to_record,
     spec_key,
 )
+from wheelset_mj.atomic import OutputError
 from wheelset_mj.errors import ScenarioError
 
 __all__ = ["HEADER", "ResultsFile"]
@@ -78,6 +80,8 @@ class ResultsFile:
                 stream.write(json.dumps(HEADER) + "\n")
                 _sync(stream)
         except OSError as exc:
+            if not exists:  # a refused sweep leaves nothing behind to block the next one
+                p.unlink(missing_ok=True)
             raise ScenarioError(
                 f"results file {p} cannot be written ({exc.strerror or exc}): "
                 "choose a writable path (--results or --out)"
@@ -93,21 +97,34 @@ class ResultsFile:
         return sum(1 for s in specs if self.finished(s) is not None)
 
     def write(self, spec: RunSpec, outcome: RunOutcome) -> None:
-        """Append one run (flushed and fsync'ed)."""
+        """Append one run (flushed and fsync'ed). A write the disk refuses (full, gone) stops
+        the sweep with ``OutputError``, one line naming the file and how many finished runs it
+        keeps (a torn last line is dropped on resuming), so ``--resume`` finishes it."""
         key = spec_key(spec)
         record = {
             "key": key,
             "support": spec.params.support.kind.value,
             "outcome": outcome_to_record(outcome),
         }
-        self._stream.write(json.dumps(record, allow_nan=False) + "\n")
-        _sync(self._stream)
+        try:
+            self._stream.write(json.dumps(record, allow_nan=False) + "\n")
+            _sync(self._stream)
+        except OSError as exc:
+            kept = self.resumed + self._written
+            raise OutputError(
+                f"results file {self.path}: cannot write ({exc.strerror or exc}); the sweep "
+                f"stopped with its {kept} finished run(s) kept in it: free space and run the "
+                "same command with --resume to finish it"
+            ) from None
         self._written += 1
         if not outcome.failed:
             self._finished[key] = outcome
 
     def close(self) -> None:
-        self._stream.close()
+        """Close the file; a flush the disk refuses here loses nothing (every finished run was
+        synced as it was written) and is not raised over the error that ended the sweep."""
+        with contextlib.suppress(OSError):
+            self._stream.close()
 
     def __enter__(self) -> ResultsFile:
         return self

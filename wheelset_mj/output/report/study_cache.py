@@ -15,6 +15,7 @@ study is kept beside it (``timings.json``), so that a later run can estimate the
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -95,14 +96,17 @@ class StudyCache:
         return record
 
     def _keep(self, path: Path, record: Any) -> None:
+        scratch = path.with_suffix(f".{os.getpid()}.tmp")
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
-            scratch = path.with_suffix(f".{os.getpid()}.tmp")
             with scratch.open("wb") as handle:
                 pickle.dump(record, handle, protocol=pickle.HIGHEST_PROTOCOL)
             scratch.replace(path)
         except (OSError, pickle.PicklingError, TypeError, AttributeError):
-            pass  # not kept: the report is still right, the next run computes it again
+            # not kept: the report is still right, the next run computes it again; a part
+            # written on a full disk is removed
+            with contextlib.suppress(OSError):
+                scratch.unlink(missing_ok=True)
 
     def timings(self) -> dict[str, float]:
         """{study name: its last computation's wall time [s]} as kept."""
