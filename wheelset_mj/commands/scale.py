@@ -4,6 +4,7 @@ with a header saying which similarities hold and which do not (in numbers)."""
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 from typing import Any
 
@@ -55,6 +56,12 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.set_defaults(handler=run)
 
 
+def _beside(profile: str, toml: Path) -> str:
+    """``profile`` (a file written into ``toml``'s folder) named relative to that folder, as
+    ``load_params`` resolves a ``[profiles]`` path against the file that names it."""
+    return Path(os.path.relpath(Path(profile).resolve(), toml.parent.resolve())).as_posix()
+
+
 def _toml_value(value: Any) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
@@ -103,19 +110,25 @@ def run(args: argparse.Namespace) -> int:
             params.support.kind
         )
         assert rig.profiles is not None
+        wheel, rail = (
+            _beside(p, out) for p in (rig.profiles.wheel_profile, rig.profiles.rail_profile)
+        )
         header.append(
             f"Profiles: wheel and rail profiles divided by phi^l = "
             f"{strategy.factor('length', phi):.6g} in y and z, written to "
-            f"{rig.profiles.wheel_profile} and {rig.profiles.rail_profile}; the checks above "
+            f"{wheel} and {rail} (beside this file); the checks above "
             "use the dicone sections, not the profiles."
         )
     header.append("Scaled from: " + str(params.source))
-    text = scaled_params_toml(header, rig.to_dict())
+    raw = rig.to_dict()
+    if params.profiles is not None:  # named relative to the file: the folder can be moved
+        raw["profiles"]["wheel_profile"], raw["profiles"]["rail_profile"] = wheel, rail
+    text = scaled_params_toml(header, raw)
     if args.toml:
         write_text(args.toml, text, "--toml")
     if args.json:
         payload = report.to_dict()
-        payload["params"] = rig.to_dict()
+        payload["params"] = raw
         payload["comparison"] = comparison.to_dict()
         payload["out"] = args.toml
         print(dump_json(payload))

@@ -53,7 +53,9 @@ def test_the_written_set_has_scaled_profiles(full: Params, rig_file: Path) -> No
     assert rig.profiles.rail_inclination == full.profiles.rail_inclination
     assert rig.profiles.rail_profile_canted is full.profiles.rail_profile_canted
     for attr, kind in (("wheel_profile", ProfileKind.WHEEL), ("rail_profile", ProfileKind.RAIL)):
-        written = Path(getattr(rig.profiles, attr))
+        named = getattr(rig.profiles, attr)  # relative to the file: the folder can be moved
+        assert named == f"{rig_file.stem}_{kind.value}.txt"
+        written = resolve_profile(named, rig.source)
         assert written.parent == rig_file.parent and written.is_file()
         np.testing.assert_allclose(
             _points(str(written), kind),
@@ -81,6 +83,26 @@ def test_the_rig_contact_is_similar(full: Params, rig_file: Path) -> None:
     c_full = equivalent_conicity(s_full, amps, step=2e-4)
     c_rig = equivalent_conicity(s_rig, amps / PHI, step=2e-4 / PHI)
     np.testing.assert_allclose(c_rig.equivalent_conicity, c_full.equivalent_conicity, rtol=1e-9)
+
+
+def test_a_moved_folder_keeps_its_scaled_profiles(rig_file: Path, tmp_path: Path) -> None:
+    """The set names its profiles relative to itself: copied with them to another folder, it
+    loads the same profiles from there, not from where they were written."""
+    moved = tmp_path / "elsewhere"
+    moved.mkdir()
+    for path in rig_file.parent.glob(f"{rig_file.stem}*"):
+        (moved / path.name).write_bytes(path.read_bytes())
+    text = (moved / rig_file.name).read_text()
+    assert str(rig_file.parent) not in text.split("[profiles]", 1)[1]  # no absolute path
+    here, there = load_params(str(rig_file)), load_params(str(moved / rig_file.name))
+    assert here.profiles is not None and there.profiles is not None
+    for attr, kind in (("wheel_profile", ProfileKind.WHEEL), ("rail_profile", ProfileKind.RAIL)):
+        found = resolve_profile(getattr(there.profiles, attr), there.source)
+        assert found.parent == moved
+        np.testing.assert_array_equal(
+            _points(str(found), kind),
+            _points(str(resolve_profile(getattr(here.profiles, attr), here.source)), kind),
+        )
 
 
 def test_round_trip(full: Params, tmp_path: Path) -> None:
