@@ -143,4 +143,4 @@ def test_a_closed_stdout_is_141_under_help_and_version(argv, tmp_path):
         assert proc.wait(timeout=60) == 141, (name, err)
         assert "broken pipe" in one_line_error(err), name
     if len(argv) == 2 and argv[0] != "--help":  # the failed calls still kept the help
-        assert list(tmp_path.glob(f"wheelset_mj/help/*/{argv[0]}.txt"))
+        assert list(tmp_path.joinpath("wheelset_mj", "help").glob(f"*/{argv[0]}.txt"))

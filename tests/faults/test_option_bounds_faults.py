@@ -103,13 +103,13 @@ def test_grid_bounds_are_inclusive():
 
 def test_profile_pose_search_failure_names_the_options(monkeypatch):
     """A pose the profile pair's contact search cannot reach is one line naming the options."""
-    import wheelset_mj.commands.geometry as geometry
+    import wheelset_mj.analysis.profile_geometry as profile_geometry
     from wheelset_mj.errors import NumericalError
 
     def no_pose(params, lateral, yaw):
         raise NumericalError(f"profile contact constraint: no pose at v={lateral:g} m")
 
-    monkeypatch.setattr(geometry, "pose_contacts", no_pose)
+    monkeypatch.setattr(profile_geometry, "pose_contacts", no_pose)  # the command's, at run
     code, stdout, stderr = _main("geometry", "--params", "s1002_uic60", "--lateral", "0.01")
     assert code == 2 and stdout == ""
     assert stderr.count("\n") == 1 and "--lateral 0.01 m --yaw 0 rad" in stderr
