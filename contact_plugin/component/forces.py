@@ -297,7 +297,7 @@ def _checked_table(table: CreepTable | None, nu: float, a_over_b: float) -> np.n
             f"creep_model 'table': the nominal a/b = {a_over_b:.4g} is outside the table "
             f"[{table.a_over_b[0]:g}, {table.a_over_b[-1]:g}]; use 'fastsim'"
         )
-    return pack_table(table)
+    return pack_table(table, a_over_b)  # the pair's fixed a/b: 64 nodes per lookup
 
 
 @njit(cache=True)

@@ -75,6 +75,8 @@ __all__ = [
     "save_creep_table",
     "table_forces_nb",
     "table_forces_ref",
+    "table_at",
+    "table_law_at_nb",
     "table_law_nb",
     "table_law_ref",
 ]
@@ -174,6 +176,96 @@ def _stencil(nodes: np.ndarray, v: float) -> tuple[int, int, float, float, float
     )
 
 
+@njit(cache=True, inline="always")
+def _block(v, i1, i2, i3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3):  # type: ignore[no-untyped-def]
+    """sum_{j,k,l} b_j c_k d_l v[i1 + j, i2 + k, i3 + l, :] over the 4 x 4 x 4 nodes from
+    (i1, i2, i3) of a (n_xi, n_eta, n_phi, 4) C-ordered array: the four outputs. The
+    innermost 4 x 4 block (phi' nodes x outputs) is 16 contiguous numbers, contracted with
+    the phi' weights first; the loops have fixed trip counts, so they unroll and the four
+    outputs go through the vector units together."""
+    o0 = o1 = o2 = o3 = 0.0
+    for j in range(4):
+        wj = b0 if j == 0 else b1 if j == 1 else b2 if j == 2 else b3
+        for k in range(4):
+            w = wj * (c0 if k == 0 else c1 if k == 1 else c2 if k == 2 else c3)
+            p, q = i1 + j, i2 + k
+            o0 += w * (d0 * v[p, q, i3, 0] + d1 * v[p, q, i3 + 1, 0] + d2 * v[p, q, i3 + 2, 0]
+                       + d3 * v[p, q, i3 + 3, 0])  # fmt: skip
+            o1 += w * (d0 * v[p, q, i3, 1] + d1 * v[p, q, i3 + 1, 1] + d2 * v[p, q, i3 + 2, 1]
+                       + d3 * v[p, q, i3 + 3, 1])  # fmt: skip
+            o2 += w * (d0 * v[p, q, i3, 2] + d1 * v[p, q, i3 + 1, 2] + d2 * v[p, q, i3 + 2, 2]
+                       + d3 * v[p, q, i3 + 3, 2])  # fmt: skip
+            o3 += w * (d0 * v[p, q, i3, 3] + d1 * v[p, q, i3 + 1, 3] + d2 * v[p, q, i3 + 2, 3]
+                       + d3 * v[p, q, i3 + 3, 3])  # fmt: skip
+    return o0, o1, o2, o3
+
+
+@njit(cache=True, inline="always")
+def _general(values, i0, i1, i2, i3, k0, k1, k2, k3, w0, w1, w2, w3):  # type: ignore[no-untyped-def]
+    """The tensor-product sum over k0 x k1 x k2 x k3 nodes from (i0, i1, i2, i3) with the
+    weight tuples w0..w3 (an axis of fewer than four nodes: ``_block`` needs four)."""
+    out0 = out1 = out2 = out3 = 0.0
+    for a in range(k0):
+        for b in range(k1):
+            wab = w0[a] * w1[b]
+            for c in range(k2):
+                wabc = wab * w2[c]
+                for d in range(k3):
+                    wt = wabc * w3[d]
+                    v = values[i0 + a, i1 + b, i2 + c, i3 + d]
+                    out0 += wt * v[0]
+                    out1 += wt * v[1]
+                    out2 += wt * v[2]
+                    out3 += wt * v[3]
+    return out0, out1, out2, out3
+
+
+@njit(cache=True, inline="always")
+def _interpolate(ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, at_ab, a_over_b, xi, eta, phi):  # type: ignore[no-untyped-def]
+    """``table_forces_nb`` on the table (``values``, 5-D) or, when ``at_ab`` is not empty,
+    on ``at_ab`` (n_xi, n_eta, n_phi, 4): the table already interpolated in a/b at this
+    a_over_b (``component.law_data.pack_table``), 64 nodes in place of 256."""
+    s_all = 1.0
+    if phi < 0.0:
+        xi, eta, phi, s_all = -xi, -eta, -phi, -1.0
+    s_x = 1.0
+    if xi < 0.0:
+        xi, s_x = -xi, -1.0
+    i1, k1, b0, b1, b2, b3 = _stencil(xi_nodes, xi)
+    i2, k2, c0, c1, c2, c3 = _stencil(eta_nodes, eta)
+    i3, k3, d0, d1, d2, d3 = _stencil(phi_nodes, phi)
+    if i1 < 0 or i2 < 0 or i3 < 0:
+        return 0.0, 0.0, 0.0, 0.0, False
+    if at_ab.shape[0] > 0:
+        if not (ab_nodes[0] <= a_over_b <= ab_nodes[ab_nodes.shape[0] - 1]):
+            return 0.0, 0.0, 0.0, 0.0, False
+        out0, out1, out2, out3 = _block(
+            at_ab, i1, i2, i3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3
+        )
+    else:
+        i0, k0, a0, a1, a2, a3 = _stencil(ab_nodes, a_over_b)
+        if i0 < 0:
+            return 0.0, 0.0, 0.0, 0.0, False
+        if k0 == 4 and k1 == 4 and k2 == 4 and k3 == 4:
+            out0 = out1 = out2 = out3 = 0.0
+            for a in range(4):
+                wa = a0 if a == 0 else a1 if a == 1 else a2 if a == 2 else a3
+                p0, p1, p2, p3 = _block(
+                    values[i0 + a], i1, i2, i3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3
+                )
+                out0 += wa * p0
+                out1 += wa * p1
+                out2 += wa * p2
+                out3 += wa * p3
+        else:
+            out0, out1, out2, out3 = _general(
+                values, i0, i1, i2, i3, k0, k1, k2, k3, (a0, a1, a2, a3), (b0, b1, b2, b3),
+                (c0, c1, c2, c3), (d0, d1, d2, d3),
+            )  # fmt: skip
+    out0, out1 = _coulomb_bound(out0, out1)
+    return s_all * s_x * out0, s_all * out1, s_all * out2, out3, True
+
+
 @njit(cache=True)
 def table_forces_nb(
     ab_nodes: np.ndarray,
@@ -189,40 +281,10 @@ def table_forces_nb(
     """Normalised (Tx/(mu N), Ty/(mu N), Mz/(mu N c), adhesion fraction, inside) by local
     cubic interpolation with the symmetries of the module docstring; inside = False (and
     zeros) off the table. Allocation-free."""
-    s_all = 1.0
-    if phi < 0.0:
-        xi, eta, phi, s_all = -xi, -eta, -phi, -1.0
-    s_x = 1.0
-    if xi < 0.0:
-        xi, s_x = -xi, -1.0
-    i0, k0, a0, a1, a2, a3 = _stencil(ab_nodes, a_over_b)
-    i1, k1, b0, b1, b2, b3 = _stencil(xi_nodes, xi)
-    i2, k2, c0, c1, c2, c3 = _stencil(eta_nodes, eta)
-    i3, k3, d0, d1, d2, d3 = _stencil(phi_nodes, phi)
-    if i0 < 0 or i1 < 0 or i2 < 0 or i3 < 0:
-        return 0.0, 0.0, 0.0, 0.0, False
-    w0 = (a0, a1, a2, a3)
-    w1 = (b0, b1, b2, b3)
-    w2 = (c0, c1, c2, c3)
-    w3 = (d0, d1, d2, d3)
-    out0 = 0.0
-    out1 = 0.0
-    out2 = 0.0
-    out3 = 0.0
-    for a in range(k0):
-        for b in range(k1):
-            wab = w0[a] * w1[b]
-            for c in range(k2):
-                wabc = wab * w2[c]
-                for d in range(k3):
-                    wt = wabc * w3[d]
-                    v = values[i0 + a, i1 + b, i2 + c, i3 + d]
-                    out0 += wt * v[0]
-                    out1 += wt * v[1]
-                    out2 += wt * v[2]
-                    out3 += wt * v[3]
-    out0, out1 = _coulomb_bound(out0, out1)
-    return s_all * s_x * out0, s_all * out1, s_all * out2, out3, True
+    return _interpolate(
+        ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, values[0, :0], a_over_b, xi,
+        eta, phi,
+    )  # fmt: skip
 
 
 @njit(cache=True)
@@ -387,6 +449,36 @@ def table_law_nb(
     to full slip (module docstring; the rigid-slip sum on nx x ny strips) and FASTSIM
     nx x ny (three flexibilities) outside the table's a/b range. Not validated (the caller's
     job)."""
+    return table_law_at_nb(
+        ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, values[0, :0], a, b, normal_load, mu,
+        shear_modulus, poisson_ratio, vx, vy, spin, nx, ny,
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def table_law_at_nb(
+    ab_nodes: np.ndarray,
+    xi_nodes: np.ndarray,
+    eta_nodes: np.ndarray,
+    phi_nodes: np.ndarray,
+    values: np.ndarray,
+    at_ab: np.ndarray,
+    a: float,
+    b: float,
+    normal_load: float,
+    mu: float,
+    shear_modulus: float,
+    poisson_ratio: float,
+    vx: float,
+    vy: float,
+    spin: float,
+    nx: int,
+    ny: int,
+) -> tuple[float, float, float, float]:
+    """``table_law_nb`` with ``at_ab``: empty, or the table already interpolated in a/b at
+    this contact's a / b ((n_xi, n_eta, n_phi, 4), ``table_at``; the caller has checked that
+    a / b is the one it was taken at), which is then read in place of ``values``: the same
+    law, a quarter of the nodes per lookup."""
     c = math.sqrt(a * b)
     k = shear_modulus * c * c / (mu * normal_load)
     ab = _on_range(ab_nodes, a / b)
@@ -394,14 +486,16 @@ def table_law_nb(
     mun = mu * normal_load
     if ab_nodes[0] <= ab <= ab_nodes[-1]:
         t = _edge_scale(xi_nodes, eta_nodes, phi_nodes, xi, eta, phi)
-        fx, fy, fm, adh, _ = table_forces_nb(
-            ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, ab, t * xi, t * eta, t * phi
-        )
+        fx, fy, fm, adh, _ = _interpolate(
+            ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, at_ab, ab, t * xi, t * eta,
+            t * phi,
+        )  # fmt: skip
         if t < 1.0:
             h = RAY_INNER * t
-            gx, gy, gm, _, _ = table_forces_nb(
-                ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, ab, h * xi, h * eta, h * phi
-            )
+            gx, gy, gm, _, _ = _interpolate(
+                ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, at_ab, ab, h * xi, h * eta,
+                h * phi,
+            )  # fmt: skip
             rx, ry, rm = rigid_slip_limit_nb(ab, xi, eta, phi, nx, ny)
             fx = _ray(fx, gx, rx, t)
             fy = _ray(fy, gy, ry, t)
@@ -413,6 +507,23 @@ def table_law_nb(
     return fastsim_forces_nb(
         a, b, normal_load, mu, shear_modulus, c11, c22, c23, vx, vy, spin, nx, ny, False
     )
+
+
+def table_at(table: CreepTable, a_over_b: float) -> np.ndarray:
+    """The table interpolated in a/b at ``a_over_b`` (inside the table): (n_xi, n_eta,
+    n_phi, 4), the cubic Lagrange weights of the a/b axis (``table_forces_ref``'s) applied
+    once, so that a contact whose a/b never changes reads 64 nodes per lookup, not 256."""
+    ab = float(a_over_b)
+    if not (table.a_over_b[0] <= ab <= table.a_over_b[-1]):
+        raise ContactInputError(
+            f"a/b = {ab:.4g} is outside the creep table [{table.a_over_b[0]:g}, "
+            f"{table.a_over_b[-1]:g}]"
+        )
+    idx, w = _lagrange_axis(table.a_over_b, ab)
+    out = np.zeros(table.values.shape[1:])
+    for i, wi in zip(idx, w, strict=True):
+        out += wi * table.values[i]
+    return out
 
 
 def rigid_slip_limit_ref(
