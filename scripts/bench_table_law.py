@@ -113,8 +113,10 @@ def main() -> None:
         ("creep_law_nb, table", lambda k: _loop_dispatch(c, law, fixed, k)),
         ("creep_law_nb, linear", lambda k: _loop_dispatch(linear.contact, law, fixed, k)),
     ]
-    print(f"{args.points} points, {args.calls} calls x {args.rounds} rounds, one core, CPU clock, a/b = "
-          f"{a / b:.4f}")  # fmt: skip
+    print(
+        f"{args.points} points, {args.calls} calls x {args.rounds} rounds, one core, CPU clock, "
+        f"a/b = {a / b:.4f}"
+    )
     print("| kernel | ns per call | load |")
     print("|---|---|---|")
     for name, fn in rows:

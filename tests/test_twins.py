@@ -111,6 +111,8 @@ TWINS: dict[str, tuple[str, str]] = {
         "call_user_law_ref", f"{LAWS}::test_user_law_call_equals_its_ctypes_twin"),
     "mechanics.table_law.table_law_nb": (
         "table_law_ref", f"{TABLE}::test_table_law_kernel_equals_its_twin"),
+    "mechanics.table_law.table_law_at_nb": (
+        "table_law_ref", f"{TABLE}::test_table_law_at_nb_equals_the_former_kernel_and_its_twin"),
     "mechanics.table_law.table_forces_nb": (
         "table_forces_ref",
         "tests/contact_plugin/mechanics/test_table_law.py::"

@@ -177,7 +177,7 @@ def _stencil(nodes: np.ndarray, v: float) -> tuple[int, int, float, float, float
 
 
 @njit(cache=True, inline="always")
-def _block(v, i1, i2, i3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3):  # type: ignore[no-untyped-def]
+def _block(v, i1, i2, i3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3):
     """sum_{j,k,l} b_j c_k d_l v[i1 + j, i2 + k, i3 + l, :] over the 4 x 4 x 4 nodes from
     (i1, i2, i3) of a (n_xi, n_eta, n_phi, 4) C-ordered array: the four outputs. The
     innermost 4 x 4 block (phi' nodes x outputs) is 16 contiguous numbers, contracted with
@@ -201,7 +201,7 @@ def _block(v, i1, i2, i3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3):  # ty
 
 
 @njit(cache=True, inline="always")
-def _general(values, i0, i1, i2, i3, k0, k1, k2, k3, w0, w1, w2, w3):  # type: ignore[no-untyped-def]
+def _general(values, i0, i1, i2, i3, k0, k1, k2, k3, w0, w1, w2, w3):
     """The tensor-product sum over k0 x k1 x k2 x k3 nodes from (i0, i1, i2, i3) with the
     weight tuples w0..w3 (an axis of fewer than four nodes: ``_block`` needs four)."""
     out0 = out1 = out2 = out3 = 0.0
@@ -221,7 +221,7 @@ def _general(values, i0, i1, i2, i3, k0, k1, k2, k3, w0, w1, w2, w3):  # type: i
 
 
 @njit(cache=True, inline="always")
-def _interpolate(ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, at_ab, a_over_b, xi, eta, phi):  # type: ignore[no-untyped-def]
+def _interpolate(ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, at_ab, a_over_b, xi, eta, phi):
     """``table_forces_nb`` on the table (``values``, 5-D) or, when ``at_ab`` is not empty,
     on ``at_ab`` (n_xi, n_eta, n_phi, 4): the table already interpolated in a/b at this
     a_over_b (``component.law_data.pack_table``), 64 nodes in place of 256."""

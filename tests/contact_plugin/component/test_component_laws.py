@@ -34,6 +34,9 @@ from contact_plugin.component.forces import (
     wheel_forces_ref,
 )
 from contact_plugin.component.law_data import (
+    TABLE_HEADER,
+    TABLE_LAYOUT,
+    TableSlot,
     pack_table,
     table_creep_nb,
     table_creep_ref,
@@ -134,6 +137,39 @@ def test_packed_table_round_trips_and_its_kernel_equals_its_twin(table):
         np.testing.assert_allclose(fast, slow, rtol=1e-10, atol=1e-8)
     assert all(math.isnan(x) for x in table_creep_nb(law[:3], A, B, N, MU, g, NU, 1e-3, 0, 0,
                                                       20, 20))  # fmt: skip
+
+
+def test_packed_table_at_the_pairs_a_over_b_is_read_for_that_a_over_b_only(table):
+    """The setup packs the table interpolated at the pair's nominal a/b = A1/B1; the kernel
+    reads it when a / b is that one (a = A1 N^(1/3), b = B1 N^(1/3), whatever N), the
+    four-dimensional table for any other a/b (a profile pair's contact points); a packed
+    array of another layout, or one too short for its header, gives NaN forces."""
+    contact, law = _settings(CreepModel.TABLE, table=table)
+    a1, b1 = contact[ContactParam.A1], contact[ContactParam.B1]
+    assert law[TableSlot.LAYOUT] == TABLE_LAYOUT and law[TableSlot.AT_AB] == a1 / b1
+    plane = table.xi.size * table.eta.size * table.phi.size * 4
+    start = TABLE_HEADER + sum(x.size for x in (table.a_over_b, table.xi, table.eta, table.phi))
+    marked = law.copy()
+    marked[start : start + plane] = np.nan  # only the table at the pair's a/b
+    g = E / (2 * (1 + NU))
+    for n in (2e4, 7.3e4, 1.1e5):
+        a, b = a1 * n ** (1 / 3), b1 * n ** (1 / 3)
+        got = table_creep_nb(marked, a, b, n, MU, g, NU, 1e-3, -2e-4, 0.1, 20, 20)
+        assert all(math.isnan(x) for x in got)
+        want = table_creep_ref(table, a, b, n, MU, g, NU, 1e-3, -2e-4, 0.1, 20, 20)
+        got = table_creep_nb(law, a, b, n, MU, g, NU, 1e-3, -2e-4, 0.1, 20, 20)
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * MU * n)
+        other = table_creep_nb(marked, a * 1.01, b, n, MU, g, NU, 1e-3, -2e-4, 0.1, 20, 20)
+        assert all(math.isfinite(x) for x in other)
+    back = unpack_table(law)
+    np.testing.assert_array_equal(back.values, table.values)
+    args = (A, B, N, MU, g, NU, 1e-3, 0.0, 0.0, 20, 20)
+    former = np.concatenate([law[:5], law[TABLE_HEADER:]])  # the five-number header before
+    for bad in (former, law[:-1], np.concatenate([law[:TableSlot.LAYOUT], [1.0],
+                                                   law[TableSlot.LAYOUT + 1 :]])):  # fmt: skip
+        assert all(math.isnan(x) for x in table_creep_nb(bad, *args))
+    with pytest.raises(ContactInputError, match="outside the creep table"):
+        pack_table(table, 6.0)
 
 
 @pytest.mark.slow
@@ -242,10 +278,12 @@ def test_table_is_stored_once_in_the_model(table):
 
         row = block[HEADER_SIZE + k * PAIR_STRIDE :]
         starts.add(int(row[PairSlot.LAW]))
-        assert int(row[PairSlot.LAW_SIZE]) == pack_table(table).size
     (start,) = starts
-    np.testing.assert_array_equal(block[start : start + pack_table(table).size],
-                                  pack_table(table))  # fmt: skip
+    law = sim.setup.law_data
+    assert int(row[PairSlot.LAW_SIZE]) == law.size
+    np.testing.assert_array_equal(block[start : start + law.size], law)
+    contact = sim.setup.contact
+    assert law[TableSlot.AT_AB] == contact[ContactParam.A1] / contact[ContactParam.B1]
 
 
 # ---- user-supplied laws -----------------------------------------------------------------------
