@@ -9,8 +9,14 @@ freezes a global array into the compiled code as a constant; the 377 kB table wo
 compiled into every kernel that reads it and into their cache files, and a second table in the
 same process would need a second compilation. The per-model array avoids both.)
 
-Layout (``TableSlot``): the header ``[n_ab, n_xi, n_eta, n_phi, nu]``, then the nodes of a/b,
-xi', eta', phi' and the values (n_ab, n_xi, n_eta, n_phi, 4) in C order.
+Layout (``TableSlot``): the header ``[n_ab, n_xi, n_eta, n_phi, nu, TABLE_LAYOUT, at_ab]``,
+then the nodes of a/b, xi', eta', phi'; when at_ab > 0 the table interpolated in a/b at at_ab
+(n_xi, n_eta, n_phi, 4) (``table_law.table_at``: ``build_contact_setup`` packs it at the
+pair's nominal a/b = A1/B1, which a pair of fixed patch shape keeps for the whole run); then
+the values (n_ab, n_xi, n_eta, n_phi, 4), all in C order. A lookup at a / b within
+``AT_AB_MATCH`` of at_ab reads the 64 nodes around it in the interpolated table, any other
+(a profile pair's contact points) the 256 of the four-dimensional one; the two agree within
+a few 1e-15 of mu N. A table with an axis of fewer than four nodes is packed without it.
 
 ``table_creep_nb`` is the law from the packed array: the table law's own kernel
 (``table_law.table_law_nb``: the normalisation of its module docstring, ``table_forces_nb``'s
@@ -18,8 +24,9 @@ interpolation, beyond the tabulated creepages the ray to full slip, and outside 
 its documented fallback, FASTSIM on the pair's grid (``ContactParam.NX``, ``NY``; 20 x 20 by
 default, the table law's))
 on the unpacked views; ``table_creep_ref`` is its twin on the unpacked table
-(``table_law.table_law_ref``). An array too short to be a table gives NaN forces (a table law
-without its table is never silently another law).
+(``table_law.table_law_ref``). An array too short to be a table, or of another layout (its
+LAYOUT slot not ``TABLE_LAYOUT``: the five-number header before it), gives NaN forces (a table
+law without its table is never silently another law).
 """
 
 from __future__ import annotations

@@ -15,7 +15,11 @@ onto the unit circle where it leaves it (|T| <= mu N: near full slip the cubic o
 Coulomb bound by up to 0.4 % of mu N on the first shipped table). Interpolation is local cubic
 Lagrange in each of the four coordinates (the 4 nodes around the point, shifted inwards at the
 ends; fewer when an axis has fewer nodes), a tensor product over 4^4 nodes
-(``table_forces_nb``, compiled; ``table_forces_ref``, its numpy twin). Multilinear
+(``table_forces_nb``, compiled; ``table_forces_ref``, its numpy twin), contracted as four
+4 x 4 x 4 blocks whose innermost 4 x 4 (phi' nodes x outputs) is contiguous. Where a contact's
+a/b cannot change (a = A1 N^(1/3), b = B1 N^(1/3): a/b = A1/B1 for the whole run) the a/b
+axis is contracted once, with the same weights (``table_at``), and each lookup reads 64
+nodes (``table_law_at_nb``); the same numbers within a few 1e-15 of mu N. Multilinear
 interpolation on the same nodes was 5 to 8 times less accurate against the exact solver (the
 report's numbers).
 
