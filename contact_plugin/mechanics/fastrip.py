@@ -101,27 +101,65 @@ from contact_plugin.mechanics.fastsim_scratch import SCRATCH, stack_empty_2d, st
 PROJECTION_STEPS = 2  # Newton steps of dissipative_step's projection (module docstring)
 
 __all__ = [
+    "ATAN_TERMS",
     "PROJECTION_STEPS",
     "dissipative_step",
+    "ellipse_cell",
     "fastrip_forces_nb",
     "fastrip_nb",
     "fastrip_ref",
     "peak_pressure",
     "strip_slip_length",
+    "upper_angle",
 ]
 
 
-@njit(cache=True)
-def _ellipse_primitive(x: float, radius: float, centre: float) -> float:
-    """A primitive of sqrt(max(0, R^2 - (s - centre)^2)) in s at x [m^2] (constant on either
-    side of the ellipse, so differences give its integral over any interval). The angle is
-    atan2(u, sqrt((R - u)(R + u))), not asin(u/R): asin's infinite slope at |u| = R turned
-    the rounding of u/R into 1e-7 relative errors of the edge cells."""
-    if radius <= 0.0:
-        return 0.0
-    u = min(max(x - centre, -radius), radius)
-    root = math.sqrt((radius - u) * (radius + u))  # well conditioned at both ends
-    return 0.5 * (u * root + radius * radius * math.atan2(u, root))
+ATAN_TERMS = 11  # terms of atan's Taylor series on |r| <= tan(pi/16) (``upper_angle``)
+_TAN_PI_16 = math.tan(math.pi / 16.0)  # the fold's thresholds and centre
+_TAN_PI_8 = math.tan(math.pi / 8.0)
+_TAN_3PI_16 = math.tan(3.0 * math.pi / 16.0)
+_ATAN_TAN_PI_8 = math.atan(_TAN_PI_8)  # pi/8 to rounding: the fold's own centre
+# (-1)^k / (2k + 1), k = ATAN_TERMS - 1 down to 0: Horner's order
+_ATAN_SERIES = np.array([(-1.0) ** k / (2 * k + 1) for k in range(ATAN_TERMS - 1, -1, -1)])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def upper_angle(s: float, c: float) -> float:
+    """The angle [rad] in [0, pi] of the direction (c, s) with s >= 0 (math.atan2(s, c) in the
+    upper half plane; 0 for (0, 0)), without branches or a call to libm, so that a loop over
+    the strips vectorises (libm's atan2 was most of FaStrip's time per adhesive cell).
+    t = min(s, |c|) / max(s, |c|) in [0, 1] is moved to the nearest of the centres
+    t_k = tan(k pi/8), k = 0, 1, 2, by atan t = atan t_k + atan r, r = (t - t_k)/(1 + t t_k),
+    |r| <= tan(pi/16); atan r is the ``ATAN_TERMS`` terms of sum_k (-1)^k r^(2k+1) / (2k+1)
+    (truncation below 1e-17 r); then pi/2 - atan t where s > |c| and pi minus the angle where
+    c < 0. Within a few units in the last place of math.atan2 (tested)."""
+    ac = abs(c)
+    big = max(s, ac)
+    small = min(s, ac)
+    t = small / (big if big > 0.0 else 1.0)
+    upper = t > _TAN_3PI_16
+    middle = t > _TAN_PI_16
+    centre = 1.0 if upper else (_TAN_PI_8 if middle else 0.0)
+    base = 0.25 * math.pi if upper else (_ATAN_TAN_PI_8 if middle else 0.0)
+    r = (t - centre) / (1.0 + t * centre)
+    z = r * r
+    p = 0.0
+    for k in range(ATAN_TERMS):
+        p = p * z + _ATAN_SERIES[k]
+    angle = base + r * p
+    angle = 0.5 * math.pi - angle if s > ac else angle
+    return math.pi - angle if c < 0.0 else angle
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def ellipse_cell(u_a: float, r_a: float, u_b: float, r_b: float, radius: float) -> float:
+    """The integral [m^2] of sqrt(R^2 - u^2) du from u_b to u_a (-R <= u_b <= u_a <= R,
+    r = sqrt((R - u)(R + u)) given at both ends): (u_a r_a - u_b r_b + R^2 (theta_a -
+    theta_b)) / 2 with theta = atan2(u, r), the difference of angles as one angle,
+    atan2(u_a r_b - u_b r_a, r_a r_b + u_a u_b) (``upper_angle``): no cancellation of two
+    large angles, one arc-tangent per cell boundary pair, no branch."""
+    dtheta = upper_angle(max(0.0, u_a * r_b - u_b * r_a), r_a * r_b + u_a * u_b)
+    return 0.5 * ((u_a * r_a - u_b * r_b) + radius * radius * dtheta)
 
 
 @njit(cache=True)
@@ -219,17 +257,16 @@ def peak_pressure(a: float, b: float, normal_load: float, ny: int) -> float:
     return 1.5 * normal_load / (math.pi * a * b) / (1.0 + 0.5 / (ny * ny))
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def _on_bound(px: float, py: float, kappa: float, lam: float, cap: float) -> tuple[float, float]:
     """The traction of magnitude cap [Pa] along (px, py) (FASTSIM's), or along the strip
-    solution's slip direction (kappa, lambda) where FASTSIM's traction is zero."""
+    solution's slip direction (kappa, lambda) where FASTSIM's traction is zero (zero where
+    both are); without branches, for SIMD over the strips."""
     t = math.sqrt(px * px + py * py)
-    if t > 0.0:
-        return cap * px / t, cap * py / t
     u = math.sqrt(kappa * kappa + lam * lam)
-    if u > 0.0:
-        return cap * kappa / u, cap * lam / u
-    return 0.0, 0.0
+    along = t > 0.0
+    norm = t if along else (u if u > 0.0 else math.inf)
+    return cap * (px if along else kappa) / norm, cap * (py if along else lam) / norm
 
 
 @njit(cache=True)
@@ -256,8 +293,8 @@ def _strip(
     phi_hat: float,
 ) -> tuple[float, float, float, bool, float, float, float, float, float]:
     """Strip j's constants: (y_j [m], h_j [m], element length [m], whether the strip theory
-    holds, start of the adhesion zone [m] (inf: none), d [m], kappa, lambda [-], the primitive
-    of S_d at the leading edge [m^2])."""
+    holds, start of the adhesion zone [m] (inf: none), d [m], kappa, lambda [-], the radius
+    h_j - d of S_d [m] (0 where the strip has no adhesion zone))."""
     y, h, dx = strip_geometry(a, b, dy, j, nx)
     xi_j = kx * (vx - spin * y)
     delta = strip_slip_length(xi_j, eta, phi_hat)
@@ -269,11 +306,10 @@ def _strip(
         kappa = xi_j / delta
         lam = (eta + phi_hat * delta) / delta
     stick_from = 2.0 * d - h if has_stick else math.inf  # the adhesion zone is x > stick_from
-    prim_d = _ellipse_primitive(h, h - d, d) if has_stick else 0.0
-    return y, h, dx, delta < math.inf, stick_from, d, kappa, lam, prim_d
+    return y, h, dx, delta < math.inf, stick_from, d, kappa, lam, h - d if has_stick else 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
 def fastrip_nb(
     a: float,
     b: float,
@@ -305,10 +341,11 @@ def fastrip_nb(
 
     Layout (as ``fastsim.strip_march_nb``): the strips are marched side by side in blocks of
     ``SCRATCH``, the march along x outside, their state in stack vectors. Per column: the
-    Hertz weight w_i once for all strips (S_h = h_j w_i, module docstring), then FASTSIM's
-    march over the strips of the block without branches (``_dissipative_lane``, for the loop
-    vectoriser), then the strip solution strip by strip, whose ellipse primitive of S_d is
-    evaluated only in the strips' adhesion zones.
+    Hertz weight w_i once for all strips (S_h = h_j w_i, module docstring); FASTSIM's trial
+    step over the strips of the block (vectorised), and only where one of them exceeds its
+    bound, the projection (``_dissipative_lane``, branch-free, vectorised); S_d's cell
+    averages over the strips (``ellipse_cell``, branch-free, vectorised: zero where a strip
+    has no adhesion zone); then the strip solution strip by strip.
     """
     if not (normal_load > 0.0):
         return 0.0, 0.0, 0.0, 0.0
@@ -334,13 +371,25 @@ def fastrip_nb(
     ds = stack_vector()
     kappas = stack_vector()
     lams = stack_vector()
-    prim_d = stack_vector()  # the primitive of S_d at the current cell's leading boundary
+    radii = stack_vector()  # S_d's radius h_j - d, 0 without an adhesion zone
+    u_d = stack_vector()  # S_d's u = x - d and sqrt(R^2 - u^2) at the cell's leading boundary
+    r_d = stack_vector()
+    s_d = stack_vector()  # S_d's cell average at the current element [m]
     slope = stack_vector()  # FASTSIM's x-slope of the strip [Pa/m]
     pn = stack_vector()  # p0 h_j / a: times w_i, the cell-averaged pressure [Pa]
+    bounds = stack_vector()  # mu pn w_i at the current element [Pa]
     px = stack_vector()  # FASTSIM's march state [Pa]
     py = stack_vector()
     xs = stack_vector()  # the current element's centre x [m]
     adh_fs = stack_vector()  # 1 where FASTSIM's march adheres at the current element
+    fr_x = stack_vector()  # FaStrip's traction at the current element [Pa]
+    fr_y = stack_vector()
+    adh = stack_vector()  # 1 where FaStrip adheres at the current element
+    flags = stack_vector()  # 1: the strip solution is clipped, 2: turned onto the bound
+    sum_x = stack_vector()  # per-strip sums of qx, qy, x qy - y qx [Pa, Pa m], adhesive cells
+    sum_y = stack_vector()
+    sum_m = stack_vector()
+    sum_a = stack_vector()
     fx = 0.0
     fy = 0.0
     mz = 0.0
@@ -349,7 +398,7 @@ def fastrip_nb(
     for j0 in range(0, ny, SCRATCH):
         m = min(SCRATCH, ny - j0)
         for k in range(m):
-            y, h, dx, ok, start, d, kappa, lam, prim = _strip(
+            y, h, dx, ok, start, d, kappa, lam, radius = _strip(
                 a, b, dy, j0 + k, nx, kx, vx, spin, eta, phi_hat
             )
             ys[k] = y
@@ -360,70 +409,112 @@ def fastrip_nb(
             ds[k] = d
             kappas[k] = kappa
             lams[k] = lam
-            prim_d[k] = prim
+            radii[k] = radius
+            u_d[k] = radius  # the leading edge x = h_j: u = h_j - d = R, sqrt(R^2 - u^2) = 0
+            r_d[k] = 0.0
+            s_d[k] = 0.0
             slope[k] = kx_fs - ks * y
             pn[k] = p0 * h / a
             px[k] = 0.0
             py[k] = 0.0
             xs[k] = h
+            sum_x[k] = 0.0
+            sum_y[k] = 0.0
+            sum_m[k] = 0.0
+            sum_a[k] = 0.0
             area += 2.0 * h * dy
-        prim_w = _ellipse_primitive(1.0, 1.0, 0.0)  # at the cell's leading boundary
+        u_w = 1.0  # the unit ellipse's u and sqrt(1 - u^2) at the cell's leading boundary
+        r_w = 0.0
         for i in range(nx):
             # t = x / h at the trailing boundary, exactly odd in i about nx / 2 (so are w_i)
-            next_w = _ellipse_primitive((nx - 2 * (i + 1)) * inv_nx, 1.0, 0.0)
-            w = (prim_w - next_w) * half_nx  # the cell average of sqrt(1 - t^2)
-            prim_w = next_w
+            u = (nx - 2 * (i + 1)) * inv_nx
+            r = math.sqrt((1.0 - u) * (1.0 + u))
+            w = ellipse_cell(u_w, r_w, u, r, 1.0) * half_nx  # the cell average of sqrt(1 - t^2)
+            u_w = u
+            r_w = r
             off = i + 0.5
-            for k in range(m):  # FASTSIM's march, vectorised over the strips
+            slipping = 0
+            sticking = 0
+            for k in range(m):  # FASTSIM's trial step, vectorised over the strips
                 x = hs[k] - off * dxs[k]
                 tx, ty = trial_step(px[k], py[k], slope[k], ky, ks, xs[k], x)
-                qx, qy, adh = _dissipative_lane(tx, ty, mu * (pn[k] * w), l1, l2, sqrt_l1l2)
-                px[k] = qx
-                py[k] = qy
-                xs[k] = x
-                adh_fs[k] = adh
-            for k in range(m):  # the strip solution, strip by strip
-                h = hs[k]
-                dx = dxs[k]
-                x = xs[k]
                 bound = mu * (pn[k] * w)
-                qx = px[k]
-                qy = py[k]
-                adhesive = adh_fs[k] > 0.0
-                if valid[k] > 0.0:
-                    if x > stick_from[k]:
-                        d = ds[k]
-                        next_d = _ellipse_primitive(h - (i + 1) * dx, h - d, d)
-                        s_d = (prim_d[k] - next_d) / dx
-                        prim_d[k] = next_d
-                        s_h = h * w
-                        lam = lams[k]
-                        qx = mu_p0_a * kappas[k] * (s_h - s_d)
-                        qy = mu_p0_a * (lam * s_h - (lam - phi_hat) * s_d)
-                        q2 = qx * qx + qy * qy
-                        if q2 > bound * bound:
-                            sc = bound / math.sqrt(q2)
-                            qx *= sc
-                            qy *= sc
-                        adhesive = True
-                    else:  # the strip's slip zone: on the bound, in FASTSIM's direction
-                        if adhesive:  # a slipping march step is on the bound already
-                            qx, qy = _on_bound(qx, qy, kappas[k], lams[k], bound)
-                        adhesive = False
-                da = dx * dy
-                if adhesive:
-                    area_adh += da
-                fx += qx * da
-                fy += qy * da
-                mz += (x * qy - ys[k] * qx) * da
-                if store:
+                adhesive = tx * tx + ty * ty <= bound * bound
+                px[k] = tx
+                py[k] = ty
+                xs[k] = x
+                bounds[k] = bound
+                adh_fs[k] = 1.0 if adhesive else 0.0
+                slipping += 0 if adhesive else 1
+                sticking += 1 if x > stick_from[k] else 0
+            if slipping > 0:
+                for k in range(m):  # the projection where the trial slips, vectorised
+                    qx, qy, _ = _dissipative_lane(px[k], py[k], bounds[k], l1, l2, sqrt_l1l2)
+                    px[k] = qx
+                    py[k] = qy
+            # S_d's cell averages, vectorised; a strip's adhesion zone x > stick_from is its
+            # leading part, so once no strip of the block is in it, none is further on
+            for k in range(m if sticking > 0 else 0):
+                radius = radii[k]
+                u = min(max(hs[k] - (i + 1) * dxs[k] - ds[k], -radius), radius)
+                r = math.sqrt((radius - u) * (radius + u))
+                s_d[k] = ellipse_cell(u_d[k], r_d[k], u, r, radius) / dxs[k]
+                u_d[k] = u
+                r_d[k] = r
+            clipped = 0
+            turned = 0
+            for k in range(m):  # the strip solution, vectorised over the strips
+                # x > stick_from only where the strip theory holds and the strip has an
+                # adhesion zone (stick_from is inf elsewhere): there the strip solution
+                s_h = hs[k] * w
+                lam = lams[k]
+                zone = xs[k] > stick_from[k]
+                sx = mu_p0_a * kappas[k] * (s_h - s_d[k])
+                sy = mu_p0_a * (lam * s_h - (lam - phi_hat) * s_d[k])
+                bound = bounds[k]
+                clip = zone & (sx * sx + sy * sy > bound * bound)
+                # the strip's slip zone: on the bound in FASTSIM's direction, where the march
+                # adhered (a slipping march step is on the bound already)
+                turn = (valid[k] > 0.0) & (not zone) & (adh_fs[k] > 0.0)
+                fr_x[k] = sx if zone else px[k]
+                fr_y[k] = sy if zone else py[k]
+                adh[k] = 1.0 if zone else (0.0 if valid[k] > 0.0 else adh_fs[k])
+                flags[k] = 1.0 if clip else (2.0 if turn else 0.0)
+                clipped += 1 if clip else 0
+                turned += 1 if turn else 0
+            if clipped > 0:
+                for k in range(m):  # the strip solution onto the bound where above it
+                    sx = fr_x[k]
+                    sy = fr_y[k]
+                    sc = bounds[k] / math.sqrt(sx * sx + sy * sy)
+                    fr_x[k] = sx * sc if flags[k] == 1.0 else sx
+                    fr_y[k] = sy * sc if flags[k] == 1.0 else sy
+            if turned > 0:
+                for k in range(m):
+                    ox, oy = _on_bound(fr_x[k], fr_y[k], kappas[k], lams[k], bounds[k])
+                    fr_x[k] = ox if flags[k] == 2.0 else fr_x[k]
+                    fr_y[k] = oy if flags[k] == 2.0 else fr_y[k]
+            for k in range(m):  # the strips' sums, vectorised
+                x = xs[k]
+                sum_x[k] += fr_x[k]
+                sum_y[k] += fr_y[k]
+                sum_m[k] += x * fr_y[k] - ys[k] * fr_x[k]
+                sum_a[k] += adh[k]
+            if store:
+                for k in range(m):
                     j = j0 + k
-                    x_out[j, i] = x
+                    x_out[j, i] = xs[k]
                     y_out[j, i] = ys[k]
-                    px_out[j, i] = qx
-                    py_out[j, i] = qy
+                    px_out[j, i] = fr_x[k]
+                    py_out[j, i] = fr_y[k]
                     pn_out[j, i] = pn[k] * w
-                    adh_out[j, i] = 1.0 if adhesive else 0.0
+                    adh_out[j, i] = adh[k]
+        for k in range(m):
+            da = dxs[k] * dy
+            fx += sum_x[k] * da
+            fy += sum_y[k] * da
+            mz += sum_m[k] * da
+            area_adh += sum_a[k] * da
     return fx, fy, mz, area_adh / area
 
 

@@ -4,8 +4,8 @@
 FaStrip), loads, friction, creepages from full adhesion to full slip, spin, both traction
 bounds, both flexibility rules and grids of one to three stack blocks, the simulation's 20 x 20
 grid among them. The reference numbers are tests/data/grid_laws_reference.npz, written by
-``record()`` below at that commit (``python -m tests.contact_plugin.mechanics.test_grid_laws_recorded``
-rewrites it: run that only at that commit)."""
+``record()`` below at that commit (running this module as a script rewrites it: do that only
+at that commit)."""
 
 from __future__ import annotations
 
