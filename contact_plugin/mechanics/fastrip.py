@@ -136,12 +136,12 @@ def upper_angle(s: float, c: float) -> float:
     ac = abs(c)
     big = max(s, ac)
     small = min(s, ac)
-    t = small / (big if big > 0.0 else 1.0)
-    upper = t > _TAN_3PI_16
-    middle = t > _TAN_PI_16
+    upper = small > _TAN_3PI_16 * big  # t = small / big above tan(3 pi/16)
+    middle = small > _TAN_PI_16 * big
     centre = 1.0 if upper else (_TAN_PI_8 if middle else 0.0)
     base = 0.25 * math.pi if upper else (_ATAN_TAN_PI_8 if middle else 0.0)
-    r = (t - centre) / (1.0 + t * centre)
+    # r = (t - t_k) / (1 + t t_k) with one division (1 for (0, 0): r = 0)
+    r = (small - centre * big) / (big + centre * small if big > 0.0 else 1.0)
     z = r * r
     p = 0.0
     for k in range(ATAN_TERMS):
@@ -309,7 +309,7 @@ def _strip(
     return y, h, dx, delta < math.inf, stick_from, d, kappa, lam, h - d if has_stick else 0.0
 
 
-@njit(cache=True, error_model="numpy", fastmath={"contract"})
+@njit(cache=True, error_model="numpy")
 def fastrip_nb(
     a: float,
     b: float,
@@ -366,6 +366,7 @@ def fastrip_nb(
     ys = stack_vector()  # strip constants (``_strip``)
     hs = stack_vector()
     dxs = stack_vector()
+    inv_dxs = stack_vector()  # 1 / the element length [1/m]
     valid = stack_vector()  # 1 where the strip theory holds
     stick_from = stack_vector()
     ds = stack_vector()
@@ -404,6 +405,7 @@ def fastrip_nb(
             ys[k] = y
             hs[k] = h
             dxs[k] = dx
+            inv_dxs[k] = 1.0 / dx
             valid[k] = 1.0 if ok else 0.0
             stick_from[k] = start
             ds[k] = d
@@ -458,7 +460,7 @@ def fastrip_nb(
                 radius = radii[k]
                 u = min(max(hs[k] - (i + 1) * dxs[k] - ds[k], -radius), radius)
                 r = math.sqrt((radius - u) * (radius + u))
-                s_d[k] = ellipse_cell(u_d[k], r_d[k], u, r, radius) / dxs[k]
+                s_d[k] = ellipse_cell(u_d[k], r_d[k], u, r, radius) * inv_dxs[k]
                 u_d[k] = u
                 r_d[k] = r
             clipped = 0

@@ -19,10 +19,12 @@ from contact_plugin.component.forces import ContactParam, creep_law_nb, creep_la
 from contact_plugin.mechanics.creep import CreepModel, make_creep_model
 from contact_plugin.mechanics.fastrip import (
     dissipative_step,
+    ellipse_cell,
     fastrip_forces_nb,
     fastrip_nb,
     fastrip_ref,
     peak_pressure,
+    upper_angle,
 )
 from contact_plugin.mechanics.kalker import kalker_coefficients
 
@@ -288,3 +290,42 @@ def test_dissipative_step_is_opposite_to_its_slip_and_near_the_converged_project
     assert worst < 5e-6
     px, py, _ = dissipative_step(3e7, 4e7, 0.0, 0.0, 0.0, 0.0, 0.0, 1e7, 2e-11, 2e-11)
     assert (px, py) == pytest.approx((0.6e7, 0.8e7), rel=1e-12)
+
+
+def test_upper_angle_is_atan2_of_the_upper_half_plane() -> None:
+    """``upper_angle`` (branch-free, no libm) against math.atan2: random directions, the axes,
+    the fold thresholds t = tan(pi/16), tan(3 pi/16) and both sides of them, tiny and huge
+    scales; within 4 units in the last place of pi (absolute 1.8e-15)."""
+    rng = np.random.default_rng(5)
+    s = np.concatenate([rng.uniform(0.0, 1.0, 2000), [0.0, 0.0, 0.0, 1.0, 1.0, 1.0]])
+    c = np.concatenate([rng.uniform(-1.0, 1.0, 2000), [0.0, 1.0, -1.0, 0.0, 1.0, -1.0]])
+    for t in (math.tan(math.pi / 16), math.tan(3 * math.pi / 16), math.tan(math.pi / 8)):
+        for k in (-1, 0, 1):
+            tt = t + k * 1e-16
+            s = np.concatenate([s, [tt, 1.0, tt, 1.0]])
+            c = np.concatenate([c, [1.0, tt, -1.0, -tt]])
+    for scale in (1e-300, 1e-9, 1.0, 1e300):
+        for sk, ck in zip(s, c, strict=True):
+            got = upper_angle(sk * scale, ck * scale)
+            assert abs(got - math.atan2(sk * scale, ck * scale)) <= 4 * math.ulp(math.pi)
+
+
+def test_ellipse_cell_is_the_area_under_the_ellipse() -> None:
+    """``ellipse_cell`` = the integral of sqrt(R^2 - u^2) over [u_b, u_a]: the half disc
+    pi R^2 / 2 over [-R, R], the quarter disc over [0, R], and the closed form with asin over
+    random cells (relative 1e-14), zero for R = 0."""
+    for radius in (1.0, 3e-3):
+        r2 = radius * radius
+        assert ellipse_cell(radius, 0.0, -radius, 0.0, radius) == pytest.approx(
+            0.5 * math.pi * r2, rel=1e-15
+        )
+        assert ellipse_cell(radius, 0.0, 0.0, radius, radius) == pytest.approx(
+            0.25 * math.pi * r2, rel=1e-15
+        )
+    assert ellipse_cell(0.0, 0.0, 0.0, 0.0, 0.0) == 0.0
+    rng = np.random.default_rng(6)
+    for _ in range(500):
+        u_b, u_a = np.sort(rng.uniform(-1.0, 1.0, 2))
+        r_a, r_b = math.sqrt(1 - u_a * u_a), math.sqrt(1 - u_b * u_b)
+        want = 0.5 * (u_a * r_a + math.asin(u_a) - u_b * r_b - math.asin(u_b))
+        assert ellipse_cell(u_a, r_a, u_b, r_b, 1.0) == pytest.approx(want, rel=1e-13, abs=1e-16)
