@@ -203,6 +203,14 @@ TWINS: dict[str, tuple[str, str]] = {
             "tests/contact_plugin/geometry/test_kinematics.py::"
             "test_kernel_equals_reference"),
     "mechanics.fastrip.dissipative_step": ("fastrip_ref", FASTRIP),
+    "mechanics.fastrip.upper_angle": (
+        "math.atan2",
+            "tests/contact_plugin/mechanics/test_fastrip.py::"
+            "test_upper_angle_is_atan2_of_the_upper_half_plane"),
+    "mechanics.fastrip.ellipse_cell": (
+        "math.asin",
+            "tests/contact_plugin/mechanics/test_fastrip.py::"
+            "test_ellipse_cell_is_the_area_under_the_ellipse"),
     "mechanics.fastrip.peak_pressure": ("fastrip_ref", FASTRIP),
     "mechanics.fastrip.strip_slip_length": ("fastrip_ref", FASTRIP),
     "mechanics.fastsim.strip_geometry": ("fastsim_ref", FASTSIM),

@@ -51,7 +51,6 @@ from contact_plugin.component.law_data import (
     unpack_table,
 )
 from contact_plugin.component.user_law import UserLaw, call_user_law_nb, call_user_law_ref
-from contact_plugin.component.views import _view2
 from contact_plugin.errors import ContactInputError
 from contact_plugin.geometry.contact import (
     GeometryModel,
@@ -79,8 +78,8 @@ from contact_plugin.mechanics.creep import (
     CreepModel,
     creep_forces_nb,
 )
-from contact_plugin.mechanics.fastrip import fastrip_nb, fastrip_ref
-from contact_plugin.mechanics.fastsim import fastsim_full_nb
+from contact_plugin.mechanics.fastrip import fastrip_forces_nb, fastrip_ref
+from contact_plugin.mechanics.fastsim import fastsim_forces_nb
 from contact_plugin.mechanics.hertz import (
     hertz_normal_force,
     hertz_normal_force_nb,
@@ -357,19 +356,17 @@ def creep_law_nb(contact, law, a, b, normal, vx, vy, spin):
             law, a, b, normal, mu, g, nu, vx, vy, spin, int(contact[ContactParam.NX]),
             int(contact[ContactParam.NY]),
         )  # fmt: skip
-    if model == MODEL_FASTSIM:  # creep_forces_nb's FASTSIM, without its (0, 0) allocation
+    if model == MODEL_FASTSIM:  # creep_forces_nb's FASTSIM through its forces-only entry
         c11, c22, c23, _ = kalker_coefficients_nb(a / b, nu)
-        none = _view2(law, 0, 0, 0)
-        return fastsim_full_nb(
+        return fastsim_forces_nb(
             a, b, normal, mu, g, c11, c22, c23, vx, vy, spin, int(contact[ContactParam.NX]),
-            int(contact[ContactParam.NY]), False, none, none, none, none, none, none,
+            int(contact[ContactParam.NY]), False,
         )  # fmt: skip
-    if model == MODEL_FASTRIP:  # creep_forces_nb's FaStrip, without its (0, 0) allocation
+    if model == MODEL_FASTRIP:  # creep_forces_nb's FaStrip through its forces-only entry
         c11, c22, c23, _ = kalker_coefficients_nb(a / b, nu)
-        none = _view2(law, 0, 0, 0)
-        return fastrip_nb(
+        return fastrip_forces_nb(
             a, b, normal, mu, g, c11, c22, c23, vx, vy, spin, int(contact[ContactParam.NX]),
-            int(contact[ContactParam.NY]), none, none, none, none, none, none,
+            int(contact[ContactParam.NY]),
         )  # fmt: skip
     prescribed_law = model == MODEL_LINEAR or model == MODEL_VERMEULEN_JOHNSON  # noqa: SIM109
     if contact[ContactParam.CREEP_F11] > 0.0 and prescribed_law:

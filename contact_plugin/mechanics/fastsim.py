@@ -308,7 +308,7 @@ def strip_march_nb(
     py = stack_vector()
     xs = stack_vector()  # the current element's centre x [m]
     adh = stack_vector()  # 1 where the current element adheres
-    sx = stack_vector()  # per-strip sums of px, py, x py - y px, adhesive elements
+    sx = stack_vector()  # per-strip sums of px, py, x py (Mz's, less y_j times px's), adhesion
     sy = stack_vector()
     sm = stack_vector()
     na = stack_vector()
@@ -357,7 +357,7 @@ def strip_march_nb(
                 adh[k] = 1.0 if adhesive else 0.0
                 sx[k] += qx
                 sy[k] += qy
-                sm[k] += x * qy - ys[k] * qx
+                sm[k] += x * qy
                 na[k] += adh[k]
             if store:
                 for k in range(m):
@@ -373,7 +373,7 @@ def strip_march_nb(
             area += 2.0 * hs[k] * dy
             fx += sx[k] * da
             fy += sy[k] * da
-            mz += sm[k] * da
+            mz += (sm[k] - ys[k] * sx[k]) * da
             area_adh += na[k] * da
     if not loaded:
         return 0.0, 0.0, 0.0, 0.0
