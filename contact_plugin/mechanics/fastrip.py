@@ -73,11 +73,14 @@ Pressure and traction bound are cell averages of the Hertz pressure everywhere (
 included), with p0 divided by 1 + 1/(2 ny^2) (``peak_pressure``: the midpoint rule over the
 strips overestimates their total load by that factor), so the discrete load is exactly N and
 full slip gives exactly mu N; the creepages are normalised with the same p0, which leaves the
-small-creepage limit unchanged (it does not depend on p0). Each cell boundary's primitive is
-computed once and shared by its two cells; the Hertz cell averages are S_h = h_j w_i with w_i
-the cell averages of sqrt(1 - t^2) over the same cells of [-1, 1] (the primitive of the strip's
-ellipse is h_j^2 times that of the unit one, the cell length h_j times), one primitive per
-element column i for all strips. ``fastrip_nb`` is the kernel (optional
+small-creepage limit unchanged (it does not depend on p0). A cell's integral of an ellipse
+sqrt(R^2 - u^2) is (u r at its ends, r = sqrt(R^2 - u^2), plus R^2 times the angle between its
+ends' directions (u, r)) / 2, the angle as one arc-tangent of the two directions' cross and dot
+products (``ellipse_cell``, ``upper_angle``: branch-free, so the cells of a column vectorise
+over the strips), each boundary's u and r computed once and shared by its two cells; the Hertz
+cell averages are S_h = h_j w_i with w_i the cell averages of sqrt(1 - t^2) over the same cells
+of [-1, 1] (the strip's ellipse is h_j^2 times the unit one, the cell length h_j times), one
+w_i per element column i for all strips. ``fastrip_nb`` is the kernel (optional
 element output), ``fastrip_forces_nb`` the forces-only entry the creep-law dispatch calls,
 ``fastrip_ref`` the readable twin.
 """

@@ -285,7 +285,8 @@ def strip_march_nb(
     flexibilities and p_s; per strip: y_j, h_j, the element length, the x-slope and the bound's
     strip factor; per column: the bound's column factor ((1 - t^2) or sqrt(1 - t^2),
     t = x / h_j), so the bound of an element is one product. The sums per strip and over the
-    strips are in the order of the scalar march (strip by strip, element by element).
+    strips are in the order of the scalar march (strip by strip, element by element); a
+    strip's moment is its sum of x p_y less y_j times its sum of p_x.
     """
     store = x_out.shape[0] == ny and x_out.shape[1] == nx
     loaded = normal_load > 0.0
