@@ -122,8 +122,10 @@ _TAN_PI_16 = math.tan(math.pi / 16.0)  # the fold's thresholds and centre
 _TAN_PI_8 = math.tan(math.pi / 8.0)
 _TAN_3PI_16 = math.tan(3.0 * math.pi / 16.0)
 _ATAN_TAN_PI_8 = math.atan(_TAN_PI_8)  # pi/8 to rounding: the fold's own centre
-# (-1)^k / (2k + 1), k = ATAN_TERMS - 1 down to 0: Horner's order
-_ATAN_SERIES = np.array([(-1.0) ** k / (2 * k + 1) for k in range(ATAN_TERMS - 1, -1, -1)])
+# (-1)^k / (2k + 1), k = 0 .. ATAN_TERMS - 1: atan r = r sum_k A_k (r^2)^k
+_A0, _A1, _A2, _A3, _A4, _A5, _A6, _A7, _A8, _A9, _A10 = (
+    (-1.0) ** k / (2 * k + 1) for k in range(ATAN_TERMS)
+)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -134,8 +136,9 @@ def upper_angle(s: float, c: float) -> float:
     t = min(s, |c|) / max(s, |c|) in [0, 1] is moved to the nearest of the centres
     t_k = tan(k pi/8), k = 0, 1, 2, by atan t = atan t_k + atan r, r = (t - t_k)/(1 + t t_k),
     |r| <= tan(pi/16); atan r is the ``ATAN_TERMS`` terms of sum_k (-1)^k r^(2k+1) / (2k+1)
-    (truncation below 1e-17 r); then pi/2 - atan t where s > |c| and pi minus the angle where
-    c < 0. Within a few units in the last place of math.atan2 (tested)."""
+    (truncation below 1e-17 r; by Estrin's scheme, a shorter chain than Horner's); then
+    pi/2 - atan t where s > |c| and pi minus the angle where c < 0. Within a few units in the
+    last place of math.atan2 (tested)."""
     ac = abs(c)
     big = max(s, ac)
     small = min(s, ac)
@@ -145,10 +148,11 @@ def upper_angle(s: float, c: float) -> float:
     base = 0.25 * math.pi if upper else (_ATAN_TAN_PI_8 if middle else 0.0)
     # r = (t - t_k) / (1 + t t_k) with one division (1 for (0, 0): r = 0)
     r = (small - centre * big) / (big + centre * small if big > 0.0 else 1.0)
-    z = r * r
-    p = 0.0
-    for k in range(ATAN_TERMS):
-        p = p * z + _ATAN_SERIES[k]
+    z = r * r  # the series in z by Estrin's scheme (pairs, then powers z^2, z^4, z^8)
+    z2 = z * z
+    z4 = z2 * z2
+    p = (_A0 + _A1 * z) + z2 * (_A2 + _A3 * z) + z4 * ((_A4 + _A5 * z) + z2 * (_A6 + _A7 * z))
+    p += z4 * z4 * ((_A8 + _A9 * z) + z2 * _A10)
     angle = base + r * p
     angle = 0.5 * math.pi - angle if s > ac else angle
     return math.pi - angle if c < 0.0 else angle
