@@ -285,7 +285,8 @@ def strip_march_nb(
     flexibilities and p_s; per strip: y_j, h_j, the element length, the x-slope and the bound's
     strip factor; per column: the bound's column factor ((1 - t^2) or sqrt(1 - t^2),
     t = x / h_j), so the bound of an element is one product. The sums per strip and over the
-    strips are in the order of the scalar march (strip by strip, element by element).
+    strips are in the order of the scalar march (strip by strip, element by element); a
+    strip's moment is its sum of x p_y less y_j times its sum of p_x.
     """
     store = x_out.shape[0] == ny and x_out.shape[1] == nx
     loaded = normal_load > 0.0
@@ -308,7 +309,7 @@ def strip_march_nb(
     py = stack_vector()
     xs = stack_vector()  # the current element's centre x [m]
     adh = stack_vector()  # 1 where the current element adheres
-    sx = stack_vector()  # per-strip sums of px, py, x py - y px, adhesive elements
+    sx = stack_vector()  # per-strip sums of px, py, x py (Mz's, less y_j times px's), adhesion
     sy = stack_vector()
     sm = stack_vector()
     na = stack_vector()
@@ -357,7 +358,7 @@ def strip_march_nb(
                 adh[k] = 1.0 if adhesive else 0.0
                 sx[k] += qx
                 sy[k] += qy
-                sm[k] += x * qy - ys[k] * qx
+                sm[k] += x * qy
                 na[k] += adh[k]
             if store:
                 for k in range(m):
@@ -373,7 +374,7 @@ def strip_march_nb(
             area += 2.0 * hs[k] * dy
             fx += sx[k] * da
             fy += sy[k] * da
-            mz += sm[k] * da
+            mz += (sm[k] - ys[k] * sx[k]) * da
             area_adh += na[k] * da
     if not loaded:
         return 0.0, 0.0, 0.0, 0.0
