@@ -34,6 +34,10 @@ GEOMETRY = (
     "tests/contact_plugin/geometry/test_geometry_exact.py::test_numba_kernel_equals_reference_twin"
 )
 FASTRIP = "tests/contact_plugin/mechanics/test_fastrip.py::test_kernel_equals_its_twin"
+FRAME = (
+    "tests/contact_plugin/geometry/test_geometry_exact.py::"
+    "test_wheel_contact_frame_equals_wheel_contact_and_its_twin"
+)
 FASTSIM = "tests/contact_plugin/mechanics/test_fastsim.py::test_numba_equals_numpy"
 
 # kernel (module.function) -> (twin, the test file::function that holds them equal)
@@ -196,6 +200,8 @@ TWINS: dict[str, tuple[str, str]] = {
         "tests/contact_plugin/geometry/test_knife_edge.py::"
         "test_knife_edge_contact_kernel_equals_its_twin"),
     "geometry.exact.exact_search": ("wheel_contact_ref", GEOMETRY),
+    "geometry.contact.wheel_contact_frame": ("wheel_contact_ref", FRAME),
+    "geometry.exact.exact_contact_frame": ("wheel_contact_ref", FRAME),
     "geometry.exact.spin_free_frame": ("wheel_contact_ref", GEOMETRY),
     "geometry.exact.write_contact_frame": ("wheel_contact_ref", GEOMETRY),
     "geometry.creepage.creepage_kernel": (

@@ -399,7 +399,7 @@ def _prescribed_creep_nb(model, f11, f22, mu, normal, vx, vy):
     return -f11 * vx, -f22 * vy, 0.0, 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def contact_law_nb(geo, geometry, contact, law, centre, linvel, angvel, row):
     """Steps 2-5 of the module docstring for one wheel: fill the per-wheel record ``row``
     (``law``: the settings' law data, ``ContactSetup.law_data``)."""
@@ -417,7 +417,7 @@ def contact_law_nb(geo, geometry, contact, law, centre, linvel, angvel, row):
         normal = max(0.0, n_el + damping * approach_rate)
     tx = ty = mz = adhesion = a = b = 0.0
     if normal > 0.0:
-        cbrt = normal ** (1.0 / 3.0)
+        cbrt = np.cbrt(normal)  # libm's cbrt: faster than pow(N, 1/3), and exact to 1 ulp
         a = contact[ContactParam.A1] * cbrt
         b = contact[ContactParam.B1] * cbrt
         tx, ty, mz, adhesion = creep_law_nb(

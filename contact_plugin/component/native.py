@@ -91,7 +91,7 @@ from contact_plugin.component.profile_law import (
 )
 from contact_plugin.component.validate import block_problem_nb
 from contact_plugin.component.views import _as_voidptr, _fits, _view2
-from contact_plugin.geometry.contact import wheel_contact
+from contact_plugin.geometry.contact import wheel_contact_frame
 from contact_plugin.geometry.exact import N_OUT as N_GEOMETRY_OUT
 from contact_plugin.geometry.exact import GeometryParam
 from contact_plugin.geometry.profiles.setup import MAX_CONTACTS
@@ -104,7 +104,7 @@ from contact_plugin.geometry.support_motion import (
 from contact_plugin.kernel_cache import cached_cfunc, njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def apply_ft_nb(
     force,
     torque,
@@ -147,7 +147,7 @@ def apply_ft_nb(
         j = dof_parentid[j]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _apply_with_reaction_nb(
     force,
     torque,
@@ -354,7 +354,7 @@ def pairs_passive_nb(
                     body_rootid, body_dofnum, body_dofadr, dof_parentid, qfrc,
                 )  # fmt: skip
             continue
-        iters = wheel_contact(
+        iters = wheel_contact_frame(
             centre,
             rot,
             linvel,

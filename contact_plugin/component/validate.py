@@ -72,18 +72,18 @@ PROBLEMS = (
 )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _whole(x):
     return x == x and abs(x) < 2.0**31 and math.floor(x) == x
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _inside(start, size, low, high):
     """``[start, start + size)`` within ``[low, high)``, both whole."""
     return _whole(start) and _whole(size) and size > 0 and start >= low and start + size <= high
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _motion_fits(block, start, size, low, high):
     """A support-motion table at ``start`` of ``size`` numbers inside ``[low, high)`` whose
     header declares n >= 2 samples of exactly that size, a finite u0 and pivot and du > 0 (its

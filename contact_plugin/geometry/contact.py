@@ -41,6 +41,7 @@ from contact_plugin.geometry.exact import (
     N_OUT,
     GeometryOut,
     GeometryParam,
+    exact_contact_frame,
     exact_search,
     exact_search_ref,
     spin_free_frame,
@@ -64,6 +65,7 @@ __all__ = [
     "angles_from_rotation",
     "wheel_contact",
     "wheel_contact_ref",
+    "wheel_contact_frame",
     "pose_contacts",
     "constrained_pose",
     "EffectiveCoefficients",
@@ -296,7 +298,7 @@ def knife_edge_contact_kernel(centre, rot, linvel, angvel, side, gp, speed, out)
     out[GeometryOut.SPIN] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def wheel_contact(centre, rot, linvel, angvel, side, gp, speed, model, warm, out):
     """One wheel's contact geometry and creepages (the simulation's per-step call).
 
@@ -308,13 +310,29 @@ def wheel_contact(centre, rot, linvel, angvel, side, gp, speed, model, warm, out
     Newton start (s [m], theta [rad]), updated (exact model only); ``out`` (N_OUT,) filled.
     Returns the Newton iteration count (negative: not converged; 0 for the paper model).
     """
+    return _wheel_contact(centre, rot, linvel, angvel, side, gp, speed, model, warm, out, True)
+
+
+@njit(cache=True, inline="always")
+def wheel_contact_frame(centre, rot, linvel, angvel, side, gp, speed, model, warm, out):
+    """``wheel_contact`` for the contact force alone (the native kernel's per-step call): the
+    same outputs bit for bit, except that the exact model leaves the slots the force does not
+    need (rolling radii to lateral position, ``exact.exact_contact_frame``) as they were."""
+    return _wheel_contact(centre, rot, linvel, angvel, side, gp, speed, model, warm, out, False)
+
+
+@njit(cache=True, inline="always")
+def _wheel_contact(centre, rot, linvel, angvel, side, gp, speed, model, warm, out, full):
     if model == MODEL_PAPER:
         paper_contact_kernel(centre, rot, linvel, angvel, side, gp, speed, out)
         return 0
     if model == MODEL_KNIFE_EDGE:
         knife_edge_contact_kernel(centre, rot, linvel, angvel, side, gp, speed, out)
         return 0
-    iters = exact_search(centre, rot, side, gp, warm, out)
+    if full:
+        iters = exact_search(centre, rot, side, gp, warm, out)
+    else:
+        iters = exact_contact_frame(centre, rot, side, gp, warm, out)
     creepage_kernel(centre, linvel, angvel, gp, speed, out)
     return iters
 

@@ -105,12 +105,25 @@ _TOL = 1e-13
 @njit(cache=True)
 def _support_field(x, y, z, sg, gp):
     """Signed distance d, normal n, meridian tangent b, parallel tangent e_t and the two
-    Hessian coefficients of the support of side sg at world point (x, y, z)."""
+    Hessian coefficients of the support of side sg at world point (x, y, z).
+
+    On track (kappa = 0) ``1 + kappa h`` and ``g`` are exactly 1 in float64, so the rail's
+    branch passes them as constants: the same numbers, bit for bit, without the square root
+    and the divisions by g."""
     kappa = gp[GeometryParam.KAPPA]
-    crown = gp[GeometryParam.CROWN]
     h = z + gp[GeometryParam.R0]
+    if kappa == 0.0:
+        return _support_field_g(x, y, h, sg, gp, kappa, 1.0, 1.0)
     one_kh = 1.0 + kappa * h
     g = math.sqrt((kappa * x) ** 2 + one_kh * one_kh)
+    return _support_field_g(x, y, h, sg, gp, kappa, one_kh, g)
+
+
+@njit(cache=True, inline="always")
+def _support_field_g(x, y, h, sg, gp, kappa, one_kh, g):
+    """``_support_field`` given h = z + r0, ``one_kh`` = 1 + kappa h and ``g`` (module
+    docstring)."""
+    crown = gp[GeometryParam.CROWN]
     q = (kappa * x * x + 2.0 * h + kappa * h * h) / (1.0 + g)  # rho_X - r_r
     dd = q + crown * gp[GeometryParam.COS]
     ee = y - sg * (gp[GeometryParam.A0] + crown * gp[GeometryParam.SIN])
@@ -162,14 +175,21 @@ def _rotate(f, x, y, z):
 def _wheel_point(centre, rot, sg, gp, s, th):
     """World point P(s, theta) of the cone of side sg (module docstring), with its radius rho
     = r0 - s tan(gamma0) and sin, cos of theta."""
-    rho = gp[GeometryParam.R0] - gp[GeometryParam.TAN] * s
     st = math.sin(th)
     ct = math.cos(th)
-    px, py, pz = _rotate(rot, rho * st, sg * (gp[GeometryParam.A0] + s), -rho * ct)
-    return px + centre[0], py + centre[1], pz + centre[2], rho, st, ct
+    px, py, pz, rho = _wheel_point_sc(centre, rot, sg, gp, s, st, ct)
+    return px, py, pz, rho, st, ct
 
 
 @njit(cache=True)
+def _wheel_point_sc(centre, rot, sg, gp, s, st, ct):
+    """``_wheel_point`` from sin and cos of theta: world P(s, theta) and rho."""
+    rho = gp[GeometryParam.R0] - gp[GeometryParam.TAN] * s
+    px, py, pz = _rotate(rot, rho * st, sg * (gp[GeometryParam.A0] + s), -rho * ct)
+    return px + centre[0], py + centre[1], pz + centre[2], rho
+
+
+@njit(cache=True, inline="always")
 def exact_search(centre, rot_in, side, gp, warm, out):
     """Exact contact of wheel ``side`` (0 right, 1 left); fills ``out[0:25]`` and GeometryOut.ITER.
 
@@ -179,6 +199,21 @@ def exact_search(centre, rot_in, side, gp, warm, out):
     overwritten with the solution. Allocation-free. Returns the iteration count (negative if
     Newton did not converge within 40 iterations).
     """
+    return _exact_search(centre, rot_in, side, gp, warm, out, True)
+
+
+@njit(cache=True, inline="always")
+def exact_contact_frame(centre, rot_in, side, gp, warm, out):
+    """``exact_search`` for the contact force alone: the same contact point, normal, tangents,
+    support point and gap (``out[0:16]``) and GeometryOut.ITER, bit for bit; the rolling radii,
+    contact angle, Hertz curvatures, shifts and lateral position (``out[16:25]``) are left as
+    they were (the native kernel's force needs none of them)."""
+    return _exact_search(centre, rot_in, side, gp, warm, out, False)
+
+
+@njit(cache=True, inline="always")
+def _exact_search(centre, rot_in, side, gp, warm, out, full):
+    """``exact_search`` (``full``) or ``exact_contact_frame`` (their docstrings)."""
     sg = -1.0 if side == 0 else 1.0
     rot = spin_free_frame(rot_in)
     r0 = gp[GeometryParam.R0]
@@ -186,6 +221,7 @@ def exact_search(centre, rot_in, side, gp, warm, out):
     s = warm[0]
     th = warm[1]
     iters = -_MAX_ITER
+    st = ct = 0.0
     for it in range(_MAX_ITER):
         px, py, pz, rho, st, ct = _wheel_point(centre, rot, sg, gp, s, th)
         _d, nx, ny, nz, bx, by, bz, etx, etz, hb, ht, _q, _ir = _support_field(px, py, pz, sg, gp)
@@ -217,10 +253,17 @@ def exact_search(centre, rot_in, side, gp, warm, out):
         th += dt
         if abs(ds) < _TOL and abs(dt) * r0 < _TOL:
             iters = it + 1
+            # sin, cos of the new theta from this iteration's: |dt| < 1e-13 / r0, so
+            # cos(dt) = 1 and sin(dt) = dt in float64, and the rotation by dt is exact to
+            # round-off (one sin/cos evaluation saved per call)
+            st, ct = st + ct * dt, ct - st * dt
             break
     warm[0] = s
     warm[1] = th
-    _fill_geometry(centre, rot, sg, gp, s, th, out)
+    if iters < 0:
+        st = math.sin(th)
+        ct = math.cos(th)
+    _fill_geometry(centre, rot, sg, gp, s, st, ct, out, full)
     out[GeometryOut.ITER] = iters
     return iters
 
@@ -261,18 +304,22 @@ def write_contact_frame(px, py, pz, nx, ny, nz, gap, out):
     return txx, txy, txz, tyx, tyy, tyz
 
 
-@njit(cache=True)
-def _fill_geometry(centre, rot, sg, gp, s, th, out):
+@njit(cache=True, inline="always")
+def _fill_geometry(centre, rot, sg, gp, s, st, ct, out, full):
+    """The outputs of the contact at (s, theta) given by s [m] and sin, cos of theta: P, n,
+    the tangents, Q and the gap, and with ``full`` the rest of ``out[0:25]``."""
     a0 = gp[GeometryParam.A0]
-    px, py, pz, rho, st, ct = _wheel_point(centre, rot, sg, gp, s, th)
+    px, py, pz, rho = _wheel_point_sc(centre, rot, sg, gp, s, st, ct)
     d, nx, ny, nz, bx, by, bz, etx, etz, _hb, _ht, _q, _ir = _support_field(px, py, pz, sg, gp)
+    txx, txy, txz, tyx, tyy, tyz = write_contact_frame(px, py, pz, nx, ny, nz, d, out)
+    if not full:
+        return
     qx = px - d * nx
     qy = py - d * ny
     qz = pz - d * nz
     _d2, _a, _b, _c, _e, _f, _g, _h, _i, _j, _k, dr_q, inv_rho_q = _support_field(
         qx, qy, qz, sg, gp
     )
-    txx, txy, txz, tyx, tyy, tyz = write_contact_frame(px, py, pz, nx, ny, nz, d, out)
     # curvature tensors on (t_x, t_y)
     ux, uy, uz = _rotate(rot, ct, 0.0, st)  # wheel parallel direction (unit)
     kw = gp[GeometryParam.COS] / rho

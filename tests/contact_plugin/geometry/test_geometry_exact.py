@@ -15,11 +15,13 @@ from contact_plugin.geometry.contact import (
     pose_contacts,
     rotation_from_angles,
     wheel_contact,
+    wheel_contact_frame,
     wheel_contact_ref,
 )
 from contact_plugin.geometry.exact import (
     N_OUT,
     GeometryOut,
+    exact_contact_frame,
     exact_search,
 )
 from contact_plugin.geometry.paper import paper_coefficients
@@ -88,6 +90,42 @@ def test_numba_kernel_equals_reference_twin(gp, model):
             assert it >= 0
             slots = [i for i in range(N_OUT) if i != GeometryOut.ITER]
             assert np.allclose(out[slots], ref[slots], rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize("gp", [TRACK, ROLLERS], ids=["track", "rollers"])
+@pytest.mark.parametrize("model", [MODEL_EXACT, MODEL_PAPER], ids=["exact", "paper"])
+def test_wheel_contact_frame_equals_wheel_contact_and_its_twin(gp, model):
+    """The native kernel's call (``wheel_contact_frame``, ``exact_contact_frame``) gives the
+    contact point, normal, tangents, support point, gap, creepages and iteration count of
+    ``wheel_contact`` bit for bit (the same Newton iterates from the same warm start), so also
+    those of the reference twin; the exact model leaves the slots RW to LATPOS untouched."""
+    force_slots = list(range(GeometryOut.GAP + 1)) + [
+        GeometryOut.VX, GeometryOut.VY, GeometryOut.SPIN, GeometryOut.ITER,
+    ]  # fmt: skip
+    speed = 30.0
+    for centre, rot, lv, av in _random_poses(6, 5):
+        angvel = (speed / R0) * rot[:, 1] + av
+        for side in (0, 1):
+            full, frame = np.zeros(N_OUT), np.full(N_OUT, 7.0)
+            warm_full, warm_frame = np.array([1e-3, -2e-3]), np.array([1e-3, -2e-3])
+            it = wheel_contact(centre, rot, lv, angvel, side, gp, speed, model, warm_full, full)
+            it_frame = wheel_contact_frame(
+                centre, rot, lv, angvel, side, gp, speed, model, warm_frame, frame
+            )
+            ref = wheel_contact_ref(centre, rot, lv, angvel, side, gp, speed, model, np.zeros(2))
+            assert it_frame == it >= 0 and np.array_equal(warm_frame, warm_full)
+            assert np.array_equal(frame[force_slots], full[force_slots])
+            assert np.allclose(frame[force_slots[:-1]], ref[force_slots[:-1]], rtol=1e-9,
+                               atol=1e-12)  # fmt: skip
+            if model == MODEL_EXACT:
+                assert np.all(frame[GeometryOut.RW : GeometryOut.LATPOS + 1] == 7.0)
+            exact_out, exact_full = np.full(N_OUT, 7.0), np.zeros(N_OUT)
+            it_exact = exact_contact_frame(centre, rot, side, gp, np.zeros(2), exact_out)
+            assert exact_search(centre, rot, side, gp, np.zeros(2), exact_full) == it_exact >= 0
+            assert np.array_equal(
+                exact_out[: GeometryOut.GAP + 1], exact_full[: GeometryOut.GAP + 1]
+            )
+            assert np.all(exact_out[GeometryOut.RW : GeometryOut.LATPOS + 1] == 7.0)
 
 
 def test_warm_start_converges_in_few_iterations():
