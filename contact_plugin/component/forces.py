@@ -334,7 +334,7 @@ def body_state_nb(qpos, qvel, frame_speed, centre, rot, linvel, angvel):
     angvel[2] = qvel[3] + qvel[5] * r21
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=True)  # its laws may allocate; pairs_passive_nb has no NRT
 def creep_law_nb(contact, law, a, b, normal, vx, vy, spin):
     """Step 4 of the module docstring: (Tx [N], Ty [N], Mz [N m], adhesion) of the law of the
     settings ``contact`` (``ContactParam``) with its data ``law`` (the packed table, or empty)

@@ -228,7 +228,7 @@ def _apply_moved_nb(
         )  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)  # no reference counts: module docstring
 def pairs_passive_nb(
     block,
     userdata,

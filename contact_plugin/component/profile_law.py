@@ -165,7 +165,7 @@ def profile_wheel_nb(
     )  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=True)  # its callees may allocate; pairs_passive_nb has no NRT
 def profile_wheel_law_nb(
     centre, rot, linvel, angvel, side, geometry, contact, law, tab, htab, rows, local, region,
     record,

@@ -16,6 +16,7 @@ import numpy as np
 from numba import carray, types
 from numba.core import cgutils
 from numba.extending import intrinsic
+from numba.np.arrayobj import populate_array
 
 from contact_plugin.kernel_cache import njit
 
@@ -38,11 +39,51 @@ def _fits(array, start, size):
     return start >= 0 and size >= 0 and start + size <= array.shape[0]
 
 
+def _data_address_typer(typingctx, array):
+    """The address of an array's first element, as an integer."""
+
+    def codegen(context, builder, signature, args):
+        ary = context.make_array(signature.args[0])(context, builder, args[0])
+        return builder.ptrtoint(ary.data, cgutils.intp_t)
+
+    return types.intp(array), codegen
+
+
+_data_address: Any = intrinsic(_data_address_typer)
+
+
+def _matrix_at_typer(typingctx, address, rows, cols):
+    """A C-contiguous (rows, cols) float64 array on the memory at ``address``, owned by no one
+    (``numba.carray`` without its compiled wrapper, so it also builds in a function compiled
+    without numba's reference counting: ``native.pairs_passive_nb``)."""
+    matrix = types.Array(types.float64, 2, "C")
+
+    def codegen(context, builder, signature, args):
+        view = context.make_array(matrix)(context, builder)
+        n_rows = context.cast(builder, args[1], signature.args[1], types.intp)
+        n_cols = context.cast(builder, args[2], signature.args[2], types.intp)
+        item = context.get_constant(types.intp, 8)
+        populate_array(
+            view,
+            data=builder.inttoptr(args[0], view.data.type),
+            shape=cgutils.pack_array(builder, [n_rows, n_cols]),
+            strides=cgutils.pack_array(builder, [builder.mul(n_cols, item), item]),
+            itemsize=item,
+            meminfo=None,
+        )
+        return view._getvalue()
+
+    return matrix(address, rows, cols), codegen
+
+
+_matrix_at: Any = intrinsic(_matrix_at_typer)
+
+
 @njit(inline="always")
 def _view2(array, start, rows, cols):
     """``array[start : start + rows * cols].reshape((rows, cols))`` as a C-contiguous view;
     the caller has checked ``_fits(array, start, rows * cols)``."""
-    return carray(_as_voidptr(array.ctypes.data + 8 * start), (rows, cols), np.float64)
+    return _matrix_at(_data_address(array) + 8 * start, rows, cols)
 
 
 @njit(inline="always")

@@ -314,7 +314,7 @@ def to_support_nb(frame, centre, rot, linvel, angvel):
             rot[i, j] = r[i] * x0 + r[3 + i] * x1 + r[6 + i] * x2
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=True)  # called by pairs_passive_nb, which has no NRT
 def moved_support_nb(table, time, rate, phase, frame, centre, rot, linvel, angvel):
     """The kernel's entry: the support frame of ``table`` at ``u = phase + rate * time`` into
     ``frame`` and the wheel state moved into it (``support_frame_nb``, ``to_support_nb``)."""
@@ -322,7 +322,7 @@ def moved_support_nb(table, time, rate, phase, frame, centre, rot, linvel, angve
     to_support_nb(frame, centre, rot, linvel, angvel)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=True)  # called by pairs_passive_nb, which has no NRT
 def vector_to_track_nb(frame, v, start):
     """``v[start:start+3] = R_s v[start:start+3]`` (a force, moment or normal back to T)."""
     r = frame[MotionFrame.R : MotionFrame.R + 9]
@@ -331,7 +331,7 @@ def vector_to_track_nb(frame, v, start):
         v[start + i] = r[3 * i] * x + r[3 * i + 1] * y + r[3 * i + 2] * z
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=True)  # called by pairs_passive_nb, which has no NRT
 def record_to_track_nb(frame, record, px, fx, mx, nx):
     """A contact record's point (columns px:px+3, ``d + R_s p``), force, moment and normal
     (``R_s``) from S back to T, in place."""
