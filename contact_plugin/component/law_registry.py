@@ -76,7 +76,7 @@ def _voidptr_typer(typingctx, address):
 _voidptr: Any = intrinsic(_voidptr_typer)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=True)  # numba.carray needs NRT; block_problem_nb has none
 def registered_nb(address):
     """``is_registered`` in compiled code (``address`` a float64 or integer)."""
     table = carray(_voidptr(_table_address()), (CAPACITY + 1,), np.int64)

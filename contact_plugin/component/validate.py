@@ -104,7 +104,7 @@ def _motion_fits(block, start, size, low, high):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)  # no reference counts around its row views, as the kernel
 def block_problem_nb(block, nbody, nv, nq, nuserdata):
     """0, or the index in ``PROBLEMS`` of the first problem of ``block`` (the whole numeric
     element, the header's layout already matched) in a model of these sizes."""

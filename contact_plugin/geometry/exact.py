@@ -102,7 +102,7 @@ _MAX_ITER = 40
 _TOL = 1e-13
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _support_field(x, y, z, sg, gp):
     """Signed distance d, normal n, meridian tangent b, parallel tangent e_t and the two
     Hessian coefficients of the support of side sg at world point (x, y, z).
