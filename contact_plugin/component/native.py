@@ -40,6 +40,13 @@ Per pair k, with wheelset body b (its origin, orientation and twist from MuJoCo'
    y at the wheelset centre (``forces.flange_force_nb`` of the centre's lateral offset);
 6. each roller drive adds its PI motor torque on its hinge (``pairs.DriveSlot``).
 
+Speed: the dicone's steps 1-5 are one compiled function (the contact search, the contact
+law's Hertz part and ``apply_ft_nb`` are inlined: ``inline="always"``), and
+``pairs_passive_nb`` is compiled without numba's reference counting (``_nrt=False``): every
+array it touches is a view on MuJoCo's memory owned by no one, and the counts cost a call
+around each view (its callees that may allocate keep them: ``creep_law_nb``,
+``profile_wheel_law_nb``, the support-motion kernels). ``scripts/perf_callback.py`` profiles it.
+
 A profile pair (``PairSlot.PROFILE`` >= 0) takes steps 2-3 from
 ``contact_plugin.component.profile_law``: up to ``MAX_CONTACTS`` contact points, each with its
 own Hertz normal force, creep law and force, each force applied at its own point (and its
