@@ -40,6 +40,13 @@ Per pair k, with wheelset body b (its origin, orientation and twist from MuJoCo'
    y at the wheelset centre (``forces.flange_force_nb`` of the centre's lateral offset);
 6. each roller drive adds its PI motor torque on its hinge (``pairs.DriveSlot``).
 
+Speed: the dicone's steps 1-5 are one compiled function (the contact search, the contact
+law's Hertz part and ``apply_ft_nb`` are inlined: ``inline="always"``), and
+``pairs_passive_nb`` is compiled without numba's reference counting (``_nrt=False``): every
+array it touches is a view on MuJoCo's memory owned by no one, and the counts cost a call
+around each view (its callees that may allocate keep them: ``creep_law_nb``,
+``profile_wheel_law_nb``, the support-motion kernels). ``scripts/perf_callback.py`` profiles it.
+
 A profile pair (``PairSlot.PROFILE`` >= 0) takes steps 2-3 from
 ``contact_plugin.component.profile_law``: up to ``MAX_CONTACTS`` contact points, each with its
 own Hertz normal force, creep law and force, each force applied at its own point (and its
@@ -91,7 +98,7 @@ from contact_plugin.component.profile_law import (
 )
 from contact_plugin.component.validate import block_problem_nb
 from contact_plugin.component.views import _as_voidptr, _fits, _view2
-from contact_plugin.geometry.contact import wheel_contact
+from contact_plugin.geometry.contact import wheel_contact_frame
 from contact_plugin.geometry.exact import N_OUT as N_GEOMETRY_OUT
 from contact_plugin.geometry.exact import GeometryParam
 from contact_plugin.geometry.profiles.setup import MAX_CONTACTS
@@ -104,7 +111,7 @@ from contact_plugin.geometry.support_motion import (
 from contact_plugin.kernel_cache import cached_cfunc, njit
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def apply_ft_nb(
     force,
     torque,
@@ -147,7 +154,7 @@ def apply_ft_nb(
         j = dof_parentid[j]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _apply_with_reaction_nb(
     force,
     torque,
@@ -228,7 +235,7 @@ def _apply_moved_nb(
         )  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)  # no reference counts: module docstring
 def pairs_passive_nb(
     block,
     userdata,
@@ -354,7 +361,7 @@ def pairs_passive_nb(
                     body_rootid, body_dofnum, body_dofadr, dof_parentid, qfrc,
                 )  # fmt: skip
             continue
-        iters = wheel_contact(
+        iters = wheel_contact_frame(
             centre,
             rot,
             linvel,
