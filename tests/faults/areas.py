@@ -12,6 +12,7 @@ AREAS: dict[str, str] = {
     "test_bounds_faults": "bounds",
     "test_field_bounds_faults": "bounds",
     "test_option_bounds_faults": "bounds",
+    "test_en14363_frequency_faults": "bounds",
     "test_friction_limit_faults": "bounds",
     "test_signal_faults": "signals",
     "test_atomic_output_faults": "full disk",
