@@ -10,6 +10,7 @@ recordings.
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 from wheelset_mj.commands.common import (
@@ -18,6 +19,8 @@ from wheelset_mj.commands.common import (
     params_from_args,
     vehicle_params_from_args,
 )
+
+EXIT_FAILED_STUDY = 1  # the report is written, but a study gave no result (its section says)
 
 
 def register(sub: Any, parent: argparse.ArgumentParser) -> None:
@@ -36,18 +39,31 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         help="compute every study again (default: reuse the studies kept in DIR/.studies for the "
         "same parameters, code and data; the single wheelset's report)",
     )
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=None,
+        help="worker processes computing the studies side by side (default: every core; 1: "
+        "one after another in this process; the numbers are the same); the single wheelset's "
+        "report",
+    )
     p.set_defaults(handler=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Write DIR/report.md with its figures and recordings; print where."""
+    from wheelset_mj.errors import ScenarioError
     from wheelset_mj.output.report.report import make_report, stderr_progress
+
+    if args.jobs is not None and args.jobs < 1:
+        raise ScenarioError(f"--jobs must be >= 1, got {args.jobs}")
 
     if is_general_vehicle(args):
         from wheelset_mj.output.report.vehicle_report import make_vehicle_report
 
         vehicle, params = vehicle_params_from_args(args)
         report, _ = make_vehicle_report(params, vehicle, args.out, progress=stderr_progress)
+        failed = []
     else:
         params = params_from_args(args)
         report = make_report(
@@ -56,8 +72,13 @@ def run(args: argparse.Namespace) -> int:
             record=not args.no_recordings,
             progress=stderr_progress,
             reuse=not args.recompute,
+            jobs=args.jobs,
         )
+        failed = report.failed
     print(f"report: {report.out_dir / 'report.md'}")
     for path in report.figures + report.recordings:
         print(f"  {path}")
-    return 0
+    for failure in failed:
+        print(f"wheelset-mj: error: study '{failure.name}' not computed: {failure.message}",
+              file=sys.stderr)  # fmt: skip
+    return EXIT_FAILED_STUDY if failed else 0

@@ -151,8 +151,9 @@ def process_map(
     (1: in this process), in the order of completion; ``done(index, TaskFailure)`` for an item
     whose every attempt (1 + ``retries``) died or raised. ``fn`` must be a picklable top-level
     function. ``ContactError`` (an input error) and ``KeyboardInterrupt`` stop everything at
-    once (workers killed) and propagate."""
-    if workers <= 1:
+    once (workers killed) and propagate. Inside a worker of another map (a process that may
+    not start processes of its own) the items are mapped in that worker, one after another."""
+    if workers <= 1 or multiprocessing.current_process().daemon:
         _serial_map(fn, items, done, retries)
     else:
         _Pool(fn, items, workers, done, retries).run()

@@ -12,6 +12,7 @@ number is computed when the report is made.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from collections.abc import Callable
@@ -44,6 +45,12 @@ from wheelset_mj.output.report import (
 )
 from wheelset_mj.output.report.record import BOGIE_LOAD
 from wheelset_mj.output.report.study_cache import StudyCache
+from wheelset_mj.output.report.study_pool import (
+    Study,
+    StudyFailure,
+    compute_studies,
+    default_workers,
+)
 
 
 @dataclass(frozen=True)
@@ -51,7 +58,8 @@ class ExtraSection:
     """A section with its own module: ``compute(params, progress)`` -> record,
     ``render(record, figure_names)`` -> markdown starting ``## title``, and ``plot(record,
     path)`` writing its figure ``figure`` (PNG file name; key ``key`` in ``figure_names``), if
-    it has one."""
+    it has one. ``cost``: the study's wall time on one core of a quiet machine [s] (the order
+    in which the report starts its studies when no former run timed them)."""
 
     name: str
     compute: Callable[..., Any]
@@ -59,6 +67,7 @@ class ExtraSection:
     plot: Callable[[Any, str], Any] | None = None
     key: str = ""
     figure: str = ""
+    cost: float = 0.0
 
 
 EXTRA_SECTIONS = (
@@ -152,6 +161,7 @@ class Report:
     recordings: list[Path] = field(default_factory=list)
     numbers: dict[str, Any] = field(default_factory=dict)
     reused: list[str] = field(default_factory=list)  # studies read back (``study_cache``)
+    failed: list[StudyFailure] = field(default_factory=list)  # studies that gave no record
 
     def markdown(self) -> str:
         """The whole report as markdown."""
@@ -164,18 +174,33 @@ class Report:
         return str(path)
 
 
+# wall time of each of the first six studies on one core of a quiet machine [s] (``cost``)
+COSTS = {
+    "Tables 1-4": 4.0,
+    "geometry and creepages": 5.0,
+    "linear stability": 0.1,
+    "hunting simulations": 60.0,
+    "contact patches": 0.1,
+    "nonlinear hunting": 60.0,
+}
+
+
 def make_report(
     params: Params,
     out_dir: str | Path,
     record: bool = True,
     progress: Callable[[str], None] | None = None,
     reuse: bool = True,
+    jobs: int | None = None,
 ) -> Report:
     """Run every section and write ``out_dir/report.md``; returns the ``Report``.
 
     ``reuse``: read back the studies a former run in ``out_dir`` kept for the same parameters,
     code and data (``study_cache``; only figures and text are made again); False computes
-    every study.
+    every study. ``jobs``: worker processes computing the studies side by side (``study_pool``;
+    None: one per core; 1: one after another in this process); the numbers do not depend on
+    it. A study that gave no record (its worker died, it raised) is a section saying so, listed
+    in ``failed``; the others are complete.
 
     ``numbers``: ``creepage_factor`` {paper, exact} [-], ``critical_speeds_kmh`` {case: per
     load [km/h]}, ``hunting_indices`` {run: wheelset_mj.analysis.indices summary}.
@@ -183,99 +208,145 @@ def make_report(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     report = Report(out_dir=out)
-    report.sections.append(sections.title(params))
     studies = StudyCache(out, enabled=reuse)
     report.reused = studies.hits
-
-    def tables() -> None:
-        rec = studies.get("Tables 1-4", params, lambda: rc.compute_tables(params))
-        report.sections.append(sections.section_tables(rec))
-
-    def geometry() -> None:
-        rec = studies.get("geometry and creepages", params, lambda: rc.compute_geometry(params))
-        report.numbers["creepage_factor"] = {"paper": rec.factor_paper, "exact": rec.factor_exact}
-        report.sections.append(sections.section_geometry(rec))
-
-    def stability() -> None:
-        rec = studies.get("linear stability", params, lambda: rc.compute_stability(params))
-        report.numbers["critical_speeds_kmh"] = rec.table()
-        figures.plot_stability(rec.plotted, report.figure("stability.png"))
-        report.sections.append(sections.section_stability(rec, "stability.png"))
-
-    def hunting() -> None:
-        speed = rc.hunting_speed(report.numbers.get("critical_speeds_kmh", {}))
-        key = (params, speed, record)
-        rec = studies.get(
-            "hunting simulations",
-            key,
-            lambda: rc.compute_hunting(params, speed, out, record, progress),
-        )
-        if any(r.recording is not None and not r.recording.is_file() for r in rec.runs):
-            rec = rc.compute_hunting(params, speed, out, record, progress)  # recordings gone
-        report.recordings.extend(r.recording for r in rec.runs if r.recording is not None)
-        report.numbers["hunting_indices"] = {r.label: r.indices for r in rec.runs}
-        figures.plot_hunting(rec.runs, rec.speed, report.figure("hunting.png"))
-        report.sections.append(sections.section_hunting(rec, "hunting.png"))
-
-    def patches() -> None:
-        rec = studies.get("contact patches", params, lambda: rc.compute_patches(params))
-        figures.plot_contact_patches(rec.cases, report.figure("contact_patches.png"))
-        report.sections.append(sections.section_patches(rec, "contact_patches.png"))
-
-    def bifurcation() -> None:
-        rec = studies.get(
-            "nonlinear hunting", params, lambda: rc.compute_bifurcation(params, progress)
-        )
-        names = {}
-        for kinematics, results in rec.results.items():
-            names[kinematics] = f"bifurcation_{kinematics}.png"
-            figures.plot_bifurcation(results, report.figure(names[kinematics]))
-        report.sections.append(sections.section_bifurcation(rec, names))
-
-    def extra(number: int, section: ExtraSection) -> Callable[[], None]:
-        def run() -> None:
-            rec = studies.get(section.name, params, lambda: section.compute(params, progress))
-            names = {}
-            if section.plot is not None:
-                section.plot(rec, report.figure(section.figure))
-                names[section.key] = section.figure
-            text = section.render(rec, names)
-            report.sections.append(numbered(text, number))
-
-        return run
-
-    steps: list[tuple[str, Callable[[], None]]] = [
-        ("Tables 1-4", tables),
-        ("geometry and creepages", geometry),
-        ("linear stability", stability),
-        ("hunting simulations", hunting),
-        ("contact patches", patches),
-        ("nonlinear hunting", bifurcation),
-    ]
-    steps += [(x.name, extra(len(steps) + i, x)) for i, x in enumerate(EXTRA_SECTIONS, 1)]
+    workers = default_workers() if jobs is None else jobs
     start = time.perf_counter()
-    last = studies.timings() if reuse else {}
-    for index, (name, step) in enumerate(steps, 1):
-        rc.log(
-            f"compare: [{index}/{len(steps)}] {name}{_time_left(steps[index - 1 :], last)}",
-            progress,
-        )
-        step()
+    estimates = studies.timings()
+    stability = Study("linear stability", params, rc.compute_stability, (params,), cost=0.1)
+    records = _records([stability], studies, 1, progress, estimates)  # the hunting speed's
+    rec = records[stability.name]
+    speed = rc.hunting_speed({} if isinstance(rec, StudyFailure) else rec.table())
+    extras = EXTRA_SECTIONS  # read once: the tests substitute their own
+    plan = [
+        Study("Tables 1-4", params, rc.compute_tables, (params,)),
+        Study("geometry and creepages", params, rc.compute_geometry, (params,)),
+        stability,
+        Study(
+            "hunting simulations",
+            (params, speed, record),
+            rc.compute_hunting,
+            (params, speed, out, record),
+            progress=True,
+        ),
+        Study("contact patches", params, rc.compute_patches, (params,)),
+        Study("nonlinear hunting", params, rc.compute_bifurcation, (params,), progress=True),
+    ]
+    plan = [dataclasses.replace(s, cost=COSTS.get(s.name, 0.0)) for s in plan]
+    plan += [Study(x.name, params, x.compute, (params,), True, x.cost) for x in extras]
+    records.update(_records(plan[:2] + plan[3:], studies, workers, progress, estimates))
+    render_start = time.perf_counter()
+    for number, study in enumerate(plan, 1):
+        rec = records[study.name]
+        if isinstance(rec, StudyFailure):
+            report.failed.append(rec)
+            report.sections.append(_failed_section(number, rec))
+        elif number <= len(FIRST_SECTIONS):
+            report.sections.append(FIRST_SECTIONS[number - 1](report, rec))
+        else:
+            report.sections.append(_extra_section(report, extras[number - 7], rec, number))
+    report.sections.insert(0, sections.title(params))
     report.sections.insert(1, sections.summary(report.numbers))  # the answer first
     path = out / "report.md"
     write_text(path, report.markdown(), "--out")
+    end = time.perf_counter()
     reused = f", {len(studies.hits)} studies reused" if studies.hits else ""
-    rc.log(f"compare: wrote {path} in {time.perf_counter() - start:.1f} s{reused}", progress)
+    failed = f", {len(report.failed)} FAILED" if report.failed else ""
+    rc.log(
+        f"compare: wrote {path} in {end - start:.1f} s (figures and text "
+        f"{end - render_start:.1f} s){reused}{failed}",
+        progress,
+    )
     return report
 
 
-def _time_left(remaining: list[tuple[str, Callable[[], None]]], last: dict[str, float]) -> str:
-    """ ", about N s left" from the former run's timings of the remaining studies (the upper
-    estimate: a study kept for reuse takes no time), or "" when there is no former run."""
-    known = [last[name] for name, _ in remaining if name in last]
-    if not known:
-        return ""
-    return f" (at most about {sum(known):.0f} s left, from the last run)"
+def _records(
+    plan: list[Study],
+    cache: StudyCache,
+    jobs: int,
+    progress: Callable[[str], None] | None,
+    estimates: dict[str, float],
+) -> dict[str, Any]:
+    """{name: record or ``StudyFailure``} of every study of ``plan``: read back from ``cache``
+    if kept (the hunting runs' only while their recordings are there), else computed."""
+    records: dict[str, Any] = {}
+    missing = []
+    for study in plan:
+        kept = cache.read(study.name, study.key)
+        if kept is not None and study.name == "hunting simulations" and not _recorded(kept[0]):
+            cache.hits.remove(study.name)
+            kept = None  # a recording is gone: computed again
+        if kept is None:
+            missing.append(study)
+        else:
+            records[study.name] = kept[0]
+    records.update(compute_studies(missing, cache, jobs, progress, estimates))
+    return records
+
+
+def _recorded(rec: rc.HuntingRecord) -> bool:
+    return all(r.recording is None or r.recording.is_file() for r in rec.runs)
+
+
+def _failed_section(number: int, failure: StudyFailure) -> str:
+    return (
+        f"## {number}. {failure.name[0].upper()}{failure.name[1:]}: not computed\n\n"
+        f"This study gave no result: {failure.message}. The other sections are complete; "
+        "the next `wheelset-mj compare` into this folder computes it again and reuses the rest."
+    )
+
+
+def _tables(report: Report, rec: rc.TablesRecord) -> str:
+    return sections.section_tables(rec)
+
+
+def _geometry(report: Report, rec: rc.GeometryRecord) -> str:
+    report.numbers["creepage_factor"] = {"paper": rec.factor_paper, "exact": rec.factor_exact}
+    return sections.section_geometry(rec)
+
+
+def _stability(report: Report, rec: rc.StabilityRecord) -> str:
+    report.numbers["critical_speeds_kmh"] = rec.table()
+    figures.plot_stability(rec.plotted, report.figure("stability.png"))
+    return sections.section_stability(rec, "stability.png")
+
+
+def _hunting(report: Report, rec: rc.HuntingRecord) -> str:
+    report.recordings.extend(r.recording for r in rec.runs if r.recording is not None)
+    report.numbers["hunting_indices"] = {r.label: r.indices for r in rec.runs}
+    figures.plot_hunting(rec.runs, rec.speed, report.figure("hunting.png"))
+    return sections.section_hunting(rec, "hunting.png")
+
+
+def _patches(report: Report, rec: rc.PatchesRecord) -> str:
+    figures.plot_contact_patches(rec.cases, report.figure("contact_patches.png"))
+    return sections.section_patches(rec, "contact_patches.png")
+
+
+def _bifurcation(report: Report, rec: rc.BifurcationRecord) -> str:
+    names = {}
+    for kinematics, results in rec.results.items():
+        names[kinematics] = f"bifurcation_{kinematics}.png"
+        figures.plot_bifurcation(results, report.figure(names[kinematics]))
+    return sections.section_bifurcation(rec, names)
+
+
+FIRST_SECTIONS: tuple[Callable[[Report, Any], str], ...] = (
+    _tables,
+    _geometry,
+    _stability,
+    _hunting,
+    _patches,
+    _bifurcation,
+)  # sections 1-6, in their order (``record``)
+
+
+def _extra_section(report: Report, section: ExtraSection, rec: Any, number: int) -> str:
+    names = {}
+    if section.plot is not None:
+        section.plot(rec, report.figure(section.figure))
+        names[section.key] = section.figure
+    return numbered(section.render(rec, names), number)
 
 
 def stderr_progress(message: str) -> None:
@@ -283,4 +354,12 @@ def stderr_progress(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
-__all__ = ["BOGIE_LOAD", "EXTRA_SECTIONS", "Report", "make_report", "numbered", "stderr_progress"]
+__all__ = [
+    "BOGIE_LOAD",
+    "COSTS",
+    "EXTRA_SECTIONS",
+    "Report",
+    "make_report",
+    "numbered",
+    "stderr_progress",
+]

@@ -79,20 +79,32 @@ class StudyCache:
     def get(self, name: str, params: Any, compute: Callable[[], T]) -> T:
         """The record of study ``name`` on ``params``: read back if kept, else ``compute()``d
         and kept."""
-        path = self.path(name, params)
-        if self.enabled and path.is_file():
-            try:
-                with path.open("rb") as handle:
-                    record: T = pickle.load(handle)
-                self.hits.append(name)
-                return record
-            except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError):
-                pass  # unreadable: computed again below
+        kept = self.read(name, params)
+        if kept is not None:
+            return kept[0]
         start = time.perf_counter()
         record = compute()
-        self._keep(path, record)
-        self._time(name, time.perf_counter() - start)
+        self.keep(name, params, record, time.perf_counter() - start)
         return record
+
+    def read(self, name: str, params: Any) -> tuple[Any] | None:
+        """``(record,)`` of study ``name`` on ``params`` if it is kept and readable (and the
+        cache is enabled; noted in ``hits``), else None."""
+        path = self.path(name, params)
+        if not (self.enabled and path.is_file()):
+            return None
+        try:
+            with path.open("rb") as handle:
+                record = pickle.load(handle)
+        except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError):
+            return None  # unreadable: computed again
+        self.hits.append(name)
+        return (record,)
+
+    def keep(self, name: str, params: Any, record: Any, seconds: float) -> None:
+        """Keep ``record`` of study ``name`` on ``params``, computed in ``seconds`` [s]."""
+        self._keep(self.path(name, params), record)
+        self._time(name, seconds)
 
     def _keep(self, path: Path, record: Any) -> None:
         try:
