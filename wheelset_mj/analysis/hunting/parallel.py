@@ -266,6 +266,7 @@ class _Pool:
         w.task = None
         _, ok, payload = message
         if ok:
+            self._assign()  # the worker's next task first: ``done`` may take a while
             self.done(index, payload)
         elif isinstance(payload, INPUT_ERRORS):
             raise payload  # a worker's KeyboardInterrupt is a failed attempt: only ours stops

@@ -78,6 +78,7 @@ EXTRA_SECTIONS = (
         section_profiles.write_figure,
         section_profiles.FIGURE,
         "profiles_conicity.png",
+        cost=3,
     ),
     ExtraSection(
         "driven rollers",
@@ -86,11 +87,13 @@ EXTRA_SECTIONS = (
         plot_driven,
         section_driven.FIGURE,
         "driven_rollers.png",
+        cost=8,
     ),
     ExtraSection(
         "driven rollers, nonlinear critical speeds",
         section_driven_nonlinear.compute,
         section_driven_nonlinear.render,
+        cost=45,
     ),
     ExtraSection(
         "creep laws vs the exact theory",
@@ -99,6 +102,7 @@ EXTRA_SECTIONS = (
         plot_creep_laws,
         "creep_laws",
         "creep_laws.png",
+        cost=9,
     ),
     ExtraSection(
         "the bogie on track and rollers",
@@ -107,6 +111,7 @@ EXTRA_SECTIONS = (
         plot_bogie_section,
         section_bogie.FIGURE,
         "bogie.png",
+        cost=60,
     ),
     ExtraSection(
         "scaled rigs and roller radius",
@@ -115,6 +120,7 @@ EXTRA_SECTIONS = (
         plot_rig_design_section,
         section_rig_design.FIGURE,
         "rig_design.png",
+        cost=5,
     ),
     ExtraSection(
         "the full car on track and on an eight-roller rig",
@@ -123,6 +129,7 @@ EXTRA_SECTIONS = (
         plot_vehicles,
         section_vehicles.FIGURE,
         "vehicles.png",
+        cost=12,
     ),
     ExtraSection(
         "curves on track and their emulation on a rig",
@@ -131,6 +138,7 @@ EXTRA_SECTIONS = (
         plot_curves,
         section_curves.FIGURE,
         "curves.png",
+        cost=11,
     ),
     ExtraSection(
         "one irregular track, on track and on a rig playing it back",
@@ -139,6 +147,7 @@ EXTRA_SECTIONS = (
         plot_ride,
         section_ride.FIGURE,
         "ride.png",
+        cost=38,
     ),
 )
 
@@ -176,12 +185,12 @@ class Report:
 
 # wall time of each of the first six studies on one core of a quiet machine [s] (``cost``)
 COSTS = {
-    "Tables 1-4": 4.0,
-    "geometry and creepages": 5.0,
+    "Tables 1-4": 0.5,
+    "geometry and creepages": 0.1,
     "linear stability": 0.1,
-    "hunting simulations": 60.0,
+    "hunting simulations": 2.0,
     "contact patches": 0.1,
-    "nonlinear hunting": 60.0,
+    "nonlinear hunting": 32.0,
 }
 
 
@@ -213,9 +222,9 @@ def make_report(
     workers = default_workers() if jobs is None else jobs
     start = time.perf_counter()
     estimates = studies.timings()
-    stability = Study("linear stability", params, rc.compute_stability, (params,), cost=0.1)
-    records = _records([stability], studies, 1, progress, estimates)  # the hunting speed's
-    rec = records[stability.name]
+    stability = Study("linear stability", params, rc.compute_stability, (params,))
+    first = _records([stability], studies, 1, progress, estimates)  # the hunting speed's
+    rec = first[stability.name]
     speed = rc.hunting_speed({} if isinstance(rec, StudyFailure) else rec.table())
     extras = EXTRA_SECTIONS  # read once: the tests substitute their own
     plan = [
@@ -234,27 +243,42 @@ def make_report(
     ]
     plan = [dataclasses.replace(s, cost=COSTS.get(s.name, 0.0)) for s in plan]
     plan += [Study(x.name, params, x.compute, (params,), True, x.cost) for x in extras]
-    records.update(_records(plan[:2] + plan[3:], studies, workers, progress, estimates))
-    render_start = time.perf_counter()
-    for number, study in enumerate(plan, 1):
-        rec = records[study.name]
+    number = {s.name: k for k, s in enumerate(plan, 1)}
+    texts: dict[int, str] = {}
+    files: dict[int, tuple[list[Path], list[Path]]] = {}  # figures, recordings per section
+    render_seconds = 0.0
+
+    def render(name: str, rec: Any) -> None:
+        """Section ``name``'s figures and text, as soon as its study is there."""
+        nonlocal render_seconds
+        begin = time.perf_counter()
+        k = number[name]
+        report.figures, report.recordings = [], []
         if isinstance(rec, StudyFailure):
             report.failed.append(rec)
-            report.sections.append(_failed_section(number, rec))
-        elif number <= len(FIRST_SECTIONS):
-            report.sections.append(FIRST_SECTIONS[number - 1](report, rec))
+            texts[k] = _failed_section(k, rec)
+        elif k <= len(FIRST_SECTIONS):
+            texts[k] = FIRST_SECTIONS[k - 1](report, rec)
         else:
-            report.sections.append(_extra_section(report, extras[number - 7], rec, number))
-    report.sections.insert(0, sections.title(params))
-    report.sections.insert(1, sections.summary(report.numbers))  # the answer first
+            texts[k] = _extra_section(report, extras[k - len(FIRST_SECTIONS) - 1], rec, k)
+        files[k] = (report.figures, report.recordings)
+        render_seconds += time.perf_counter() - begin
+
+    render(stability.name, rec)
+    _records(plan[:2] + plan[3:], studies, workers, progress, estimates, render)
+    order = sorted(texts)
+    report.failed.sort(key=lambda f: number[f.name])
+    report.figures = [f for k in order for f in files[k][0]]
+    report.recordings = [r for k in order for r in files[k][1]]
+    report.sections = [sections.title(params), sections.summary(report.numbers)]  # the answer
+    report.sections += [texts[k] for k in order]  # first, then the sections in their order
     path = out / "report.md"
     write_text(path, report.markdown(), "--out")
-    end = time.perf_counter()
     reused = f", {len(studies.hits)} studies reused" if studies.hits else ""
     failed = f", {len(report.failed)} FAILED" if report.failed else ""
     rc.log(
-        f"compare: wrote {path} in {end - start:.1f} s (figures and text "
-        f"{end - render_start:.1f} s){reused}{failed}",
+        f"compare: wrote {path} in {time.perf_counter() - start:.1f} s (figures and text "
+        f"{render_seconds:.1f} s){reused}{failed}",
         progress,
     )
     return report
@@ -266,9 +290,11 @@ def _records(
     jobs: int,
     progress: Callable[[str], None] | None,
     estimates: dict[str, float],
+    on_record: Callable[[str, Any], None] | None = None,
 ) -> dict[str, Any]:
     """{name: record or ``StudyFailure``} of every study of ``plan``: read back from ``cache``
-    if kept (the hunting runs' only while their recordings are there), else computed."""
+    if kept (the hunting runs' only while their recordings are there), else computed;
+    ``on_record(name, record)`` as each is there (the ones read back after the computed)."""
     records: dict[str, Any] = {}
     missing = []
     for study in plan:
@@ -280,7 +306,11 @@ def _records(
             missing.append(study)
         else:
             records[study.name] = kept[0]
-    records.update(compute_studies(missing, cache, jobs, progress, estimates))
+    computed = compute_studies(missing, cache, jobs, progress, estimates, on_record)
+    if on_record is not None:
+        for name, rec in records.items():
+            on_record(name, rec)
+    records.update(computed)
     return records
 
 

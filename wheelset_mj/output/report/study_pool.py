@@ -94,10 +94,13 @@ def compute_studies(
     jobs: int = 1,
     progress: Progress = None,
     estimates: dict[str, float] | None = None,
+    on_record: Callable[[str, Any], None] | None = None,
 ) -> dict[str, Any]:
     """{study name: record, or ``StudyFailure``} of every study, computed on ``jobs`` worker
-    processes (1: in this process), each kept in ``cache`` as it finishes (module docstring).
-    ``estimates``: {name: wall time [s]} of a former run, the order and the time left."""
+    processes (1: in this process), each kept in ``cache`` as it finishes (module docstring)
+    and handed to ``on_record(name, record or StudyFailure)`` then (while the workers go on
+    with the next studies). ``estimates``: {name: wall time [s]} of a former run, the order
+    and the time left."""
     known = estimates or {}
 
     def cost(s: Study) -> float:
@@ -121,11 +124,13 @@ def compute_studies(
         left = sum(cost(s) for s in order if s.name not in out) / workers
         estimate = f", about {left:.0f} s left" if left > 0.5 and len(out) < total else ""
         _log(f"compare: [{len(out)}/{total}] {study.name}: {said}{estimate}", progress)
+        if on_record is not None:
+            on_record(study.name, out[study.name])
 
     if total:
         _log(
-            f"compare: computing {total} studies on {workers} process"
-            f"{'es' if workers > 1 else ''}, the longest first",
+            f"compare: computing {total} stud{'ies' if total > 1 else 'y'} on {workers} "
+            f"process{'es' if workers > 1 else ''}, the longest first",
             progress,
         )
     run = functools.partial(_timed, order, progress)

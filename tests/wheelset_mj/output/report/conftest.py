@@ -49,7 +49,7 @@ class Study(NamedTuple):
 
 
 class CompareRun(NamedTuple):
-    """One in-process ``wheelset-mj compare --no-recordings``: exit code and streams, the
+    """One in-process ``wheelset-mj compare --no-recordings --jobs 1``: exit code and streams, the
     ``Report`` that ``make_report`` returned, the output folder."""
 
     cli: CliRun
@@ -195,8 +195,9 @@ def compare_run(
     section_studies: dict[str, Study],
     study_params: Params,
 ) -> CompareRun:
-    """``wheelset-mj compare --out DIR --no-recordings`` in this process, once per session,
-    with the session's section studies."""
+    """``wheelset-mj compare --out DIR --no-recordings --jobs 1`` in this process, once per
+    session, with the session's section studies (computed here: the studies of worker
+    processes are ``study_pool``'s tests)."""
     out = tmp_path_factory.mktemp("compare") / "r"
     made: list[report_module.Report] = []
     reused: list[Any] = []
@@ -217,7 +218,7 @@ def compare_run(
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(report_module, "EXTRA_SECTIONS", extras)
         patch.setattr(report_module, "make_report", recording_make_report)
-        cli = run_cli_in_process(["compare", "--out", str(out), "--no-recordings"])
+        cli = run_cli_in_process(["compare", "--out", str(out), "--no-recordings", "--jobs", "1"])
     assert cli.code == 0, cli.err[-2000:]
     assert len(made) == 1
     assert len(reused) == len(section_studies)  # compare's set is the studies': each one shared

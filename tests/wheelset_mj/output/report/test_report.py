@@ -40,11 +40,20 @@ def test_report_sections_figures_and_numbers(compare_run, study_params):
 
 
 def test_compare_command_prints_where_it_wrote(compare_run):
-    """Exit code 0, the report's path on stdout, the progress of all 15 steps on stderr."""
+    """Exit code 0, the report's path on stdout, each of the 15 studies on stderr as it
+    finishes (the linear stability first: the hunting runs' speed is taken from it)."""
+    from wheelset_mj.output.report.report import EXTRA_SECTIONS
+
     code, out, err = compare_run.cli
     assert code == 0, err
-    last = "compare: [15/15] one irregular track, on track and on a rig playing it back"
-    assert "report.md" in out and last in err
+    assert "report.md" in out
+    finished = [x for x in err.splitlines() if x.startswith("compare: [")]
+    assert finished[0].startswith("compare: [1/1] linear stability: computed in ")
+    first = ("Tables 1-4", "geometry and creepages", "hunting simulations", "contact patches")
+    for name in (*first, "nonlinear hunting", *(x.name for x in EXTRA_SECTIONS)):
+        assert sum(1 for x in finished if f"] {name}: computed in " in x) == 1, name
+    assert len(finished) == 15
+    assert err.splitlines()[-1].startswith("compare: wrote ")
 
 
 def _summary_rows(text: str) -> list[tuple[str, str, int]]:
@@ -70,3 +79,40 @@ def test_the_summary_comes_first_and_its_numbers_are_the_sections(compare_run):
     assert rows[0][1] == f"{numbers['critical_speeds_kmh']['track'][0]:.1f}"
     assert rows[3][1] == f"{numbers['creepage_factor']['paper']:.4f}"
     assert str(compare_run.out_dir) not in text and "/models/params/" not in text
+
+
+def _broken(params, progress=None):  # noqa: ANN001, ARG001 - an ExtraSection's compute
+    raise RuntimeError("a bug in the study")
+
+
+def test_a_failed_study_is_a_section_saying_so_and_the_exit_code_is_1(
+    compare_run, tmp_path, monkeypatch, run_cli
+):
+    """The session's report folder copied (every study kept) with the last section's study
+    replaced by one that raises: the report is written with that section saying why, every
+    other section as before, and ``compare`` exits 1 naming the study."""
+    import dataclasses
+    import shutil
+
+    from wheelset_mj.output.report import report as report_module
+
+    out = tmp_path / "r"
+    shutil.copytree(compare_run.out_dir, out)
+    *kept, last = report_module.EXTRA_SECTIONS
+    broken = dataclasses.replace(last, name="a broken study", compute=_broken)
+    monkeypatch.setattr(report_module, "EXTRA_SECTIONS", (*kept, broken))
+    code, _, err = run_cli(["compare", "--out", out, "--no-recordings", "--jobs", "1"])
+    assert code == 1
+    assert (
+        "wheelset-mj: error: study 'a broken study' not computed: RuntimeError: a bug in the "
+        "study" in err
+    )
+    text = (out / "report.md").read_text()
+    assert "## 15. A broken study: not computed\n\nThis study gave no result: RuntimeError" in text
+    sections = text.split("\n## ")
+    assert sections[2:-1] == (compare_run.out_dir / "report.md").read_text().split("\n## ")[2:-1]
+
+
+def test_jobs_must_be_at_least_one(run_cli, tmp_path):
+    code, _, err = run_cli(["compare", "--out", tmp_path, "--jobs", "0"])
+    assert code == 2 and "--jobs must be >= 1, got 0" in err

@@ -65,7 +65,9 @@ def _finished(lines: list[str]) -> list[str]:
 
 
 def _pickled(records: dict[str, object]) -> dict[str, bytes]:
-    return {name: pickle.dumps(rec, protocol=pickle.HIGHEST_PROTOCOL) for name, rec in records.items()}
+    return {
+        name: pickle.dumps(rec, protocol=pickle.HIGHEST_PROTOCOL) for name, rec in records.items()
+    }
 
 
 @pytest.mark.slow  # starts worker processes
