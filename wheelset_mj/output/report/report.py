@@ -7,7 +7,9 @@ laws against the exact theory, the bogie, scaled rigs, the full car, curves, an 
 on track and rigs; each in its own ``section_*`` module). Three
 stages, one module each: the computed record (``record``: the numbers), the figures
 (``wheelset_mj.output.figures``) and the rendered sections (``sections``: markdown). Every
-number is computed when the report is made.
+number is computed when the report is made: the linear stability first (the hunting runs'
+speed is taken from it), then every other study side by side on worker processes
+(``study_pool``), each section's figures and text made as soon as its study is there.
 """
 
 from __future__ import annotations
@@ -223,8 +225,8 @@ def make_report(
     start = time.perf_counter()
     estimates = studies.timings()
     stability = Study("linear stability", params, rc.compute_stability, (params,))
-    first = _records([stability], studies, 1, progress, estimates)  # the hunting speed's
-    rec = first[stability.name]
+    later = _records([stability], studies, 1, progress, estimates, None)  # the hunting
+    rec = later[stability.name]  # runs' speed is taken from it
     speed = rc.hunting_speed({} if isinstance(rec, StudyFailure) else rec.table())
     extras = EXTRA_SECTIONS  # read once: the tests substitute their own
     plan = [
@@ -244,34 +246,37 @@ def make_report(
     plan = [dataclasses.replace(s, cost=COSTS.get(s.name, 0.0)) for s in plan]
     plan += [Study(x.name, params, x.compute, (params,), True, x.cost) for x in extras]
     number = {s.name: k for k, s in enumerate(plan, 1)}
-    texts: dict[int, str] = {}
-    files: dict[int, tuple[list[Path], list[Path]]] = {}  # figures, recordings per section
+    made: dict[int, _Section] = {}
     render_seconds = 0.0
+
+    def task(name: str, rec: Any) -> _SectionTask:
+        k = number[name]
+        extra = extras[k - len(FIRST_SECTIONS) - 1] if k > len(FIRST_SECTIONS) else None
+        return _SectionTask(out, k, rec, extra)
 
     def render(name: str, rec: Any) -> None:
         """Section ``name``'s figures and text, as soon as its study is there."""
         nonlocal render_seconds
         begin = time.perf_counter()
-        k = number[name]
-        report.figures, report.recordings = [], []
         if isinstance(rec, StudyFailure):
             report.failed.append(rec)
-            texts[k] = _failed_section(k, rec)
-        elif k <= len(FIRST_SECTIONS):
-            texts[k] = FIRST_SECTIONS[k - 1](report, rec)
-        else:
-            texts[k] = _extra_section(report, extras[k - len(FIRST_SECTIONS) - 1], rec, k)
-        files[k] = (report.figures, report.recordings)
+        made[number[name]] = _make_section(task(name, rec))
         render_seconds += time.perf_counter() - begin
 
-    render(stability.name, rec)
-    _records(plan[:2] + plan[3:], studies, workers, progress, estimates, render)
-    order = sorted(texts)
+    later.update(_records(plan[:2] + plan[3:], studies, workers, progress, estimates, render))
+    begin = time.perf_counter()
+    report.failed.extend(r for r in later.values() if isinstance(r, StudyFailure))
+    for name, rec in later.items():  # the studies read back: made here (on two workers their
+        made[number[name]] = _make_section(task(name, rec))  # start-up cost what they saved)
+    render_seconds += time.perf_counter() - begin
+    order = [made[k] for k in sorted(made)]
     report.failed.sort(key=lambda f: number[f.name])
-    report.figures = [f for k in order for f in files[k][0]]
-    report.recordings = [r for k in order for r in files[k][1]]
+    report.figures = [f for m in order for f in m.figures]
+    report.recordings = [r for m in order for r in m.recordings]
+    for m in order:
+        report.numbers.update(m.numbers)
     report.sections = [sections.title(params), sections.summary(report.numbers)]  # the answer
-    report.sections += [texts[k] for k in order]  # first, then the sections in their order
+    report.sections += [m.text for m in order]  # first, then the sections in their order
     path = out / "report.md"
     write_text(path, report.markdown(), "--out")
     reused = f", {len(studies.hits)} studies reused" if studies.hits else ""
@@ -290,11 +295,12 @@ def _records(
     jobs: int,
     progress: Callable[[str], None] | None,
     estimates: dict[str, float],
-    on_record: Callable[[str, Any], None] | None = None,
+    on_record: Callable[[str, Any], None] | None,
 ) -> dict[str, Any]:
-    """{name: record or ``StudyFailure``} of every study of ``plan``: read back from ``cache``
-    if kept (the hunting runs' only while their recordings are there), else computed;
-    ``on_record(name, record)`` as each is there (the ones read back after the computed)."""
+    """Every study of ``plan``: the ones kept in ``cache`` read back (the hunting runs' only
+    while their recordings are there) and returned {name: record}; the others computed and
+    handed to ``on_record(name, record or StudyFailure)`` as each finishes (returned too when
+    ``on_record`` is None)."""
     records: dict[str, Any] = {}
     missing = []
     for study in plan:
@@ -307,11 +313,42 @@ def _records(
         else:
             records[study.name] = kept[0]
     computed = compute_studies(missing, cache, jobs, progress, estimates, on_record)
-    if on_record is not None:
-        for name, rec in records.items():
-            on_record(name, rec)
-    records.update(computed)
+    if on_record is None:
+        records.update(computed)
     return records
+
+
+@dataclass(frozen=True)
+class _SectionTask:
+    """One section to make: its number, its study's record (or ``StudyFailure``) and its
+    ``ExtraSection`` (None for sections 1-6)."""
+
+    out_dir: Path
+    number: int
+    record: Any
+    extra: ExtraSection | None
+
+
+@dataclass(frozen=True)
+class _Section:
+    """A section made: its markdown, the files it wrote and the numbers it gives."""
+
+    text: str
+    figures: list[Path]
+    recordings: list[Path]
+    numbers: dict[str, Any]
+
+
+def _make_section(task: _SectionTask) -> _Section:
+    """The figures and markdown of one section."""
+    scratch = Report(out_dir=task.out_dir)
+    if isinstance(task.record, StudyFailure):
+        text = _failed_section(task.number, task.record)
+    elif task.extra is None:
+        text = FIRST_SECTIONS[task.number - 1](scratch, task.record)
+    else:
+        text = _extra_section(scratch, task.extra, task.record, task.number)
+    return _Section(text, scratch.figures, scratch.recordings, scratch.numbers)
 
 
 def _recorded(rec: rc.HuntingRecord) -> bool:

@@ -81,11 +81,16 @@ def test_the_code_digest_covers_code_and_data(tmp_path: Path, monkeypatch):
 
 @pytest.mark.slow
 def test_a_rerun_with_nothing_changed_reuses_every_study(compare_run, study_params):
-    """The session's report folder made again: every study read back, the same sections."""
+    """The session's report folder made again (two workers asked for, none needed): every
+    study read back, the same sections and the same figures, byte for byte, as the session's
+    report."""
     from wheelset_mj.output.report.report import make_report
 
     first = compare_run.report
-    again = make_report(study_params, compare_run.out_dir, record=False)
+    figures = {path: path.read_bytes() for path in first.figures}
+    again = make_report(study_params, compare_run.out_dir, record=False, jobs=2)
     assert again.sections[1:] == first.sections[1:]  # the title holds the time of writing
     assert len(again.reused) == len(again.sections) - 2  # every study (not the title, summary)
     assert first.reused == []
+    assert again.figures == first.figures and repr(again.numbers) == repr(first.numbers)
+    assert all(path.read_bytes() == figures[path] for path in again.figures)
