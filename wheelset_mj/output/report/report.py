@@ -60,8 +60,9 @@ class ExtraSection:
     """A section with its own module: ``compute(params, progress)`` -> record,
     ``render(record, figure_names)`` -> markdown starting ``## title``, and ``plot(record,
     path)`` writing its figure ``figure`` (PNG file name; key ``key`` in ``figure_names``), if
-    it has one. ``cost``: the study's wall time on one core of a quiet machine [s] (the order
-    in which the report starts its studies when no former run timed them)."""
+    it has one. ``cost``: about the study's wall time on a quiet machine, computed in one
+    process [s] (the order in which the report starts its studies when no former run timed
+    them)."""
 
     name: str
     compute: Callable[..., Any]
@@ -80,7 +81,7 @@ EXTRA_SECTIONS = (
         section_profiles.write_figure,
         section_profiles.FIGURE,
         "profiles_conicity.png",
-        cost=3,
+        cost=3.0,
     ),
     ExtraSection(
         "driven rollers",
@@ -89,13 +90,13 @@ EXTRA_SECTIONS = (
         plot_driven,
         section_driven.FIGURE,
         "driven_rollers.png",
-        cost=8,
+        cost=13.0,
     ),
     ExtraSection(
         "driven rollers, nonlinear critical speeds",
         section_driven_nonlinear.compute,
         section_driven_nonlinear.render,
-        cost=45,
+        cost=27.0,
     ),
     ExtraSection(
         "creep laws vs the exact theory",
@@ -104,7 +105,7 @@ EXTRA_SECTIONS = (
         plot_creep_laws,
         "creep_laws",
         "creep_laws.png",
-        cost=9,
+        cost=11.0,
     ),
     ExtraSection(
         "the bogie on track and rollers",
@@ -113,7 +114,7 @@ EXTRA_SECTIONS = (
         plot_bogie_section,
         section_bogie.FIGURE,
         "bogie.png",
-        cost=60,
+        cost=60.0,
     ),
     ExtraSection(
         "scaled rigs and roller radius",
@@ -122,7 +123,7 @@ EXTRA_SECTIONS = (
         plot_rig_design_section,
         section_rig_design.FIGURE,
         "rig_design.png",
-        cost=5,
+        cost=12.0,
     ),
     ExtraSection(
         "the full car on track and on an eight-roller rig",
@@ -131,7 +132,7 @@ EXTRA_SECTIONS = (
         plot_vehicles,
         section_vehicles.FIGURE,
         "vehicles.png",
-        cost=12,
+        cost=8.0,
     ),
     ExtraSection(
         "curves on track and their emulation on a rig",
@@ -140,7 +141,7 @@ EXTRA_SECTIONS = (
         plot_curves,
         section_curves.FIGURE,
         "curves.png",
-        cost=11,
+        cost=9.0,
     ),
     ExtraSection(
         "one irregular track, on track and on a rig playing it back",
@@ -149,7 +150,7 @@ EXTRA_SECTIONS = (
         plot_ride,
         section_ride.FIGURE,
         "ride.png",
-        cost=38,
+        cost=27.0,
     ),
 )
 
@@ -185,14 +186,14 @@ class Report:
         return str(path)
 
 
-# wall time of each of the first six studies on one core of a quiet machine [s] (``cost``)
+# about the wall time of each of the first six studies in one process, quiet machine [s]
 COSTS = {
     "Tables 1-4": 0.5,
     "geometry and creepages": 0.1,
     "linear stability": 0.1,
     "hunting simulations": 2.0,
     "contact patches": 0.1,
-    "nonlinear hunting": 32.0,
+    "nonlinear hunting": 53.0,
 }
 
 

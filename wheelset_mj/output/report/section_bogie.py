@@ -46,8 +46,9 @@ critical speed by ``brentq`` on the least-damped hunting eigenvalue), through
 The wheelsets use the report's parameter set when it is the bogie's own (``cooperrider_bogie``,
 overrides kept), else the bogie's own set. ``compute`` runs the linear part and the benchmark
 block (three linearisations, 12 sweep runs, 8 runs of the upper branch) on one core and the 40
-nonlinear runs on ``NONLINEAR_JOBS`` = 2 processes (its record keeps their wall time,
-``nonlinear_seconds``); ``render`` formats the record (its ratios and percentages are quotients of
+nonlinear runs on ``NONLINEAR_JOBS`` = 2 processes (one after another inside the worker
+process when the report computes its studies side by side, ``study_pool``; its record keeps
+their wall time, ``nonlinear_seconds``); ``render`` formats the record (its ratios and percentages are quotients of
 the record's numbers) and computes nothing else. SI units; km/h beside m/s.
 """
 
