@@ -48,8 +48,9 @@ overrides kept), else the bogie's own set. ``compute`` runs the linear part and 
 block (three linearisations, 12 sweep runs, 8 runs of the upper branch) on one core and the 40
 nonlinear runs on ``NONLINEAR_JOBS`` = 2 processes (one after another inside the worker
 process when the report computes its studies side by side, ``study_pool``; its record keeps
-their wall time, ``nonlinear_seconds``); ``render`` formats the record (its ratios and percentages are quotients of
-the record's numbers) and computes nothing else. SI units; km/h beside m/s.
+their wall time, ``nonlinear_seconds``); ``render`` formats the record (its ratios and
+percentages are quotients of the record's numbers) and computes nothing else. SI units; km/h
+beside m/s.
 """
 
 from __future__ import annotations
