@@ -7,11 +7,14 @@ laws against the exact theory, the bogie, scaled rigs, the full car, curves, an 
 on track and rigs; each in its own ``section_*`` module). Three
 stages, one module each: the computed record (``record``: the numbers), the figures
 (``wheelset_mj.output.figures``) and the rendered sections (``sections``: markdown). Every
-number is computed when the report is made.
+number is computed when the report is made: the linear stability first (the hunting runs'
+speed is taken from it), then every other study side by side on worker processes
+(``study_pool``), each section's figures and text made as soon as its study is there.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from collections.abc import Callable
@@ -44,6 +47,12 @@ from wheelset_mj.output.report import (
 )
 from wheelset_mj.output.report.record import BOGIE_LOAD
 from wheelset_mj.output.report.study_cache import StudyCache
+from wheelset_mj.output.report.study_pool import (
+    Study,
+    StudyFailure,
+    compute_studies,
+    default_workers,
+)
 
 
 @dataclass(frozen=True)
@@ -51,7 +60,9 @@ class ExtraSection:
     """A section with its own module: ``compute(params, progress)`` -> record,
     ``render(record, figure_names)`` -> markdown starting ``## title``, and ``plot(record,
     path)`` writing its figure ``figure`` (PNG file name; key ``key`` in ``figure_names``), if
-    it has one."""
+    it has one. ``cost``: about the study's wall time on a quiet machine, computed in one
+    process [s] (the order in which the report starts its studies when no former run timed
+    them)."""
 
     name: str
     compute: Callable[..., Any]
@@ -59,6 +70,7 @@ class ExtraSection:
     plot: Callable[[Any, str], Any] | None = None
     key: str = ""
     figure: str = ""
+    cost: float = 0.0
 
 
 EXTRA_SECTIONS = (
@@ -69,6 +81,7 @@ EXTRA_SECTIONS = (
         section_profiles.write_figure,
         section_profiles.FIGURE,
         "profiles_conicity.png",
+        cost=3.0,
     ),
     ExtraSection(
         "driven rollers",
@@ -77,11 +90,13 @@ EXTRA_SECTIONS = (
         plot_driven,
         section_driven.FIGURE,
         "driven_rollers.png",
+        cost=13.0,
     ),
     ExtraSection(
         "driven rollers, nonlinear critical speeds",
         section_driven_nonlinear.compute,
         section_driven_nonlinear.render,
+        cost=27.0,
     ),
     ExtraSection(
         "creep laws vs the exact theory",
@@ -90,6 +105,7 @@ EXTRA_SECTIONS = (
         plot_creep_laws,
         "creep_laws",
         "creep_laws.png",
+        cost=11.0,
     ),
     ExtraSection(
         "the bogie on track and rollers",
@@ -98,6 +114,7 @@ EXTRA_SECTIONS = (
         plot_bogie_section,
         section_bogie.FIGURE,
         "bogie.png",
+        cost=60.0,
     ),
     ExtraSection(
         "scaled rigs and roller radius",
@@ -106,6 +123,7 @@ EXTRA_SECTIONS = (
         plot_rig_design_section,
         section_rig_design.FIGURE,
         "rig_design.png",
+        cost=12.0,
     ),
     ExtraSection(
         "the full car on track and on an eight-roller rig",
@@ -114,6 +132,7 @@ EXTRA_SECTIONS = (
         plot_vehicles,
         section_vehicles.FIGURE,
         "vehicles.png",
+        cost=8.0,
     ),
     ExtraSection(
         "curves on track and their emulation on a rig",
@@ -122,6 +141,7 @@ EXTRA_SECTIONS = (
         plot_curves,
         section_curves.FIGURE,
         "curves.png",
+        cost=9.0,
     ),
     ExtraSection(
         "one irregular track, on track and on a rig playing it back",
@@ -130,6 +150,7 @@ EXTRA_SECTIONS = (
         plot_ride,
         section_ride.FIGURE,
         "ride.png",
+        cost=27.0,
     ),
 )
 
@@ -152,6 +173,7 @@ class Report:
     recordings: list[Path] = field(default_factory=list)
     numbers: dict[str, Any] = field(default_factory=dict)
     reused: list[str] = field(default_factory=list)  # studies read back (``study_cache``)
+    failed: list[StudyFailure] = field(default_factory=list)  # studies that gave no record
 
     def markdown(self) -> str:
         """The whole report as markdown."""
@@ -164,18 +186,33 @@ class Report:
         return str(path)
 
 
+# about the wall time of each of the first six studies in one process, quiet machine [s]
+COSTS = {
+    "Tables 1-4": 0.5,
+    "geometry and creepages": 0.1,
+    "linear stability": 0.1,
+    "hunting simulations": 2.0,
+    "contact patches": 0.1,
+    "nonlinear hunting": 53.0,
+}
+
+
 def make_report(
     params: Params,
     out_dir: str | Path,
     record: bool = True,
     progress: Callable[[str], None] | None = None,
     reuse: bool = True,
+    jobs: int | None = None,
 ) -> Report:
     """Run every section and write ``out_dir/report.md``; returns the ``Report``.
 
     ``reuse``: read back the studies a former run in ``out_dir`` kept for the same parameters,
     code and data (``study_cache``; only figures and text are made again); False computes
-    every study.
+    every study. ``jobs``: worker processes computing the studies side by side (``study_pool``;
+    None: one per core; 1: one after another in this process); the numbers do not depend on
+    it. A study that gave no record (its worker died, it raised) is a section saying so, listed
+    in ``failed``; the others are complete.
 
     ``numbers``: ``creepage_factor`` {paper, exact} [-], ``critical_speeds_kmh`` {case: per
     load [km/h]}, ``hunting_indices`` {run: wheelset_mj.analysis.indices summary}.
@@ -183,99 +220,201 @@ def make_report(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     report = Report(out_dir=out)
-    report.sections.append(sections.title(params))
     studies = StudyCache(out, enabled=reuse)
     report.reused = studies.hits
-
-    def tables() -> None:
-        rec = studies.get("Tables 1-4", params, lambda: rc.compute_tables(params))
-        report.sections.append(sections.section_tables(rec))
-
-    def geometry() -> None:
-        rec = studies.get("geometry and creepages", params, lambda: rc.compute_geometry(params))
-        report.numbers["creepage_factor"] = {"paper": rec.factor_paper, "exact": rec.factor_exact}
-        report.sections.append(sections.section_geometry(rec))
-
-    def stability() -> None:
-        rec = studies.get("linear stability", params, lambda: rc.compute_stability(params))
-        report.numbers["critical_speeds_kmh"] = rec.table()
-        figures.plot_stability(rec.plotted, report.figure("stability.png"))
-        report.sections.append(sections.section_stability(rec, "stability.png"))
-
-    def hunting() -> None:
-        speed = rc.hunting_speed(report.numbers.get("critical_speeds_kmh", {}))
-        key = (params, speed, record)
-        rec = studies.get(
-            "hunting simulations",
-            key,
-            lambda: rc.compute_hunting(params, speed, out, record, progress),
-        )
-        if any(r.recording is not None and not r.recording.is_file() for r in rec.runs):
-            rec = rc.compute_hunting(params, speed, out, record, progress)  # recordings gone
-        report.recordings.extend(r.recording for r in rec.runs if r.recording is not None)
-        report.numbers["hunting_indices"] = {r.label: r.indices for r in rec.runs}
-        figures.plot_hunting(rec.runs, rec.speed, report.figure("hunting.png"))
-        report.sections.append(sections.section_hunting(rec, "hunting.png"))
-
-    def patches() -> None:
-        rec = studies.get("contact patches", params, lambda: rc.compute_patches(params))
-        figures.plot_contact_patches(rec.cases, report.figure("contact_patches.png"))
-        report.sections.append(sections.section_patches(rec, "contact_patches.png"))
-
-    def bifurcation() -> None:
-        rec = studies.get(
-            "nonlinear hunting", params, lambda: rc.compute_bifurcation(params, progress)
-        )
-        names = {}
-        for kinematics, results in rec.results.items():
-            names[kinematics] = f"bifurcation_{kinematics}.png"
-            figures.plot_bifurcation(results, report.figure(names[kinematics]))
-        report.sections.append(sections.section_bifurcation(rec, names))
-
-    def extra(number: int, section: ExtraSection) -> Callable[[], None]:
-        def run() -> None:
-            rec = studies.get(section.name, params, lambda: section.compute(params, progress))
-            names = {}
-            if section.plot is not None:
-                section.plot(rec, report.figure(section.figure))
-                names[section.key] = section.figure
-            text = section.render(rec, names)
-            report.sections.append(numbered(text, number))
-
-        return run
-
-    steps: list[tuple[str, Callable[[], None]]] = [
-        ("Tables 1-4", tables),
-        ("geometry and creepages", geometry),
-        ("linear stability", stability),
-        ("hunting simulations", hunting),
-        ("contact patches", patches),
-        ("nonlinear hunting", bifurcation),
-    ]
-    steps += [(x.name, extra(len(steps) + i, x)) for i, x in enumerate(EXTRA_SECTIONS, 1)]
+    workers = default_workers() if jobs is None else jobs
     start = time.perf_counter()
-    last = studies.timings() if reuse else {}
-    for index, (name, step) in enumerate(steps, 1):
-        rc.log(
-            f"compare: [{index}/{len(steps)}] {name}{_time_left(steps[index - 1 :], last)}",
-            progress,
-        )
-        step()
-    report.sections.insert(1, sections.summary(report.numbers))  # the answer first
+    estimates = studies.timings()
+    stability = Study("linear stability", params, rc.compute_stability, (params,))
+    later = _records([stability], studies, 1, progress, estimates, None)  # the hunting
+    rec = later[stability.name]  # runs' speed is taken from it
+    speed = rc.hunting_speed({} if isinstance(rec, StudyFailure) else rec.table())
+    extras = EXTRA_SECTIONS  # read once: the tests substitute their own
+    plan = [
+        Study("Tables 1-4", params, rc.compute_tables, (params,)),
+        Study("geometry and creepages", params, rc.compute_geometry, (params,)),
+        stability,
+        Study(
+            "hunting simulations",
+            (params, speed, record),
+            rc.compute_hunting,
+            (params, speed, out, record),
+            progress=True,
+        ),
+        Study("contact patches", params, rc.compute_patches, (params,)),
+        Study("nonlinear hunting", params, rc.compute_bifurcation, (params,), progress=True),
+    ]
+    plan = [dataclasses.replace(s, cost=COSTS.get(s.name, 0.0)) for s in plan]
+    plan += [Study(x.name, params, x.compute, (params,), True, x.cost) for x in extras]
+    number = {s.name: k for k, s in enumerate(plan, 1)}
+    made: dict[int, _Section] = {}
+    render_seconds = 0.0
+
+    def task(name: str, rec: Any) -> _SectionTask:
+        k = number[name]
+        extra = extras[k - len(FIRST_SECTIONS) - 1] if k > len(FIRST_SECTIONS) else None
+        return _SectionTask(out, k, rec, extra)
+
+    def render(name: str, rec: Any) -> None:
+        """Section ``name``'s figures and text, as soon as its study is there."""
+        nonlocal render_seconds
+        begin = time.perf_counter()
+        if isinstance(rec, StudyFailure):
+            report.failed.append(rec)
+        made[number[name]] = _make_section(task(name, rec))
+        render_seconds += time.perf_counter() - begin
+
+    later.update(_records(plan[:2] + plan[3:], studies, workers, progress, estimates, render))
+    begin = time.perf_counter()
+    report.failed.extend(r for r in later.values() if isinstance(r, StudyFailure))
+    for name, rec in later.items():  # the studies read back: made here (on two workers their
+        made[number[name]] = _make_section(task(name, rec))  # start-up cost what they saved)
+    render_seconds += time.perf_counter() - begin
+    order = [made[k] for k in sorted(made)]
+    report.failed.sort(key=lambda f: number[f.name])
+    report.figures = [f for m in order for f in m.figures]
+    report.recordings = [r for m in order for r in m.recordings]
+    for m in order:
+        report.numbers.update(m.numbers)
+    report.sections = [sections.title(params), sections.summary(report.numbers)]  # the answer
+    report.sections += [m.text for m in order]  # first, then the sections in their order
     path = out / "report.md"
     write_text(path, report.markdown(), "--out")
     reused = f", {len(studies.hits)} studies reused" if studies.hits else ""
-    rc.log(f"compare: wrote {path} in {time.perf_counter() - start:.1f} s{reused}", progress)
+    failed = f", {len(report.failed)} FAILED" if report.failed else ""
+    rc.log(
+        f"compare: wrote {path} in {time.perf_counter() - start:.1f} s (figures and text "
+        f"{render_seconds:.1f} s){reused}{failed}",
+        progress,
+    )
     return report
 
 
-def _time_left(remaining: list[tuple[str, Callable[[], None]]], last: dict[str, float]) -> str:
-    """ ", about N s left" from the former run's timings of the remaining studies (the upper
-    estimate: a study kept for reuse takes no time), or "" when there is no former run."""
-    known = [last[name] for name, _ in remaining if name in last]
-    if not known:
-        return ""
-    return f" (at most about {sum(known):.0f} s left, from the last run)"
+def _records(
+    plan: list[Study],
+    cache: StudyCache,
+    jobs: int,
+    progress: Callable[[str], None] | None,
+    estimates: dict[str, float],
+    on_record: Callable[[str, Any], None] | None,
+) -> dict[str, Any]:
+    """Every study of ``plan``: the ones kept in ``cache`` read back (the hunting runs' only
+    while their recordings are there) and returned {name: record}; the others computed and
+    handed to ``on_record(name, record or StudyFailure)`` as each finishes (returned too when
+    ``on_record`` is None)."""
+    records: dict[str, Any] = {}
+    missing = []
+    for study in plan:
+        kept = cache.read(study.name, study.key)
+        if kept is not None and study.name == "hunting simulations" and not _recorded(kept[0]):
+            cache.hits.remove(study.name)
+            kept = None  # a recording is gone: computed again
+        if kept is None:
+            missing.append(study)
+        else:
+            records[study.name] = kept[0]
+    computed = compute_studies(missing, cache, jobs, progress, estimates, on_record)
+    if on_record is None:
+        records.update(computed)
+    return records
+
+
+@dataclass(frozen=True)
+class _SectionTask:
+    """One section to make: its number, its study's record (or ``StudyFailure``) and its
+    ``ExtraSection`` (None for sections 1-6)."""
+
+    out_dir: Path
+    number: int
+    record: Any
+    extra: ExtraSection | None
+
+
+@dataclass(frozen=True)
+class _Section:
+    """A section made: its markdown, the files it wrote and the numbers it gives."""
+
+    text: str
+    figures: list[Path]
+    recordings: list[Path]
+    numbers: dict[str, Any]
+
+
+def _make_section(task: _SectionTask) -> _Section:
+    """The figures and markdown of one section."""
+    scratch = Report(out_dir=task.out_dir)
+    if isinstance(task.record, StudyFailure):
+        text = _failed_section(task.number, task.record)
+    elif task.extra is None:
+        text = FIRST_SECTIONS[task.number - 1](scratch, task.record)
+    else:
+        text = _extra_section(scratch, task.extra, task.record, task.number)
+    return _Section(text, scratch.figures, scratch.recordings, scratch.numbers)
+
+
+def _recorded(rec: rc.HuntingRecord) -> bool:
+    return all(r.recording is None or r.recording.is_file() for r in rec.runs)
+
+
+def _failed_section(number: int, failure: StudyFailure) -> str:
+    return (
+        f"## {number}. {failure.name[0].upper()}{failure.name[1:]}: not computed\n\n"
+        f"This study gave no result: {failure.message}. The other sections are complete; "
+        "the next `wheelset-mj compare` into this folder computes it again and reuses the rest."
+    )
+
+
+def _tables(report: Report, rec: rc.TablesRecord) -> str:
+    return sections.section_tables(rec)
+
+
+def _geometry(report: Report, rec: rc.GeometryRecord) -> str:
+    report.numbers["creepage_factor"] = {"paper": rec.factor_paper, "exact": rec.factor_exact}
+    return sections.section_geometry(rec)
+
+
+def _stability(report: Report, rec: rc.StabilityRecord) -> str:
+    report.numbers["critical_speeds_kmh"] = rec.table()
+    figures.plot_stability(rec.plotted, report.figure("stability.png"))
+    return sections.section_stability(rec, "stability.png")
+
+
+def _hunting(report: Report, rec: rc.HuntingRecord) -> str:
+    report.recordings.extend(r.recording for r in rec.runs if r.recording is not None)
+    report.numbers["hunting_indices"] = {r.label: r.indices for r in rec.runs}
+    figures.plot_hunting(rec.runs, rec.speed, report.figure("hunting.png"))
+    return sections.section_hunting(rec, "hunting.png")
+
+
+def _patches(report: Report, rec: rc.PatchesRecord) -> str:
+    figures.plot_contact_patches(rec.cases, report.figure("contact_patches.png"))
+    return sections.section_patches(rec, "contact_patches.png")
+
+
+def _bifurcation(report: Report, rec: rc.BifurcationRecord) -> str:
+    names = {}
+    for kinematics, results in rec.results.items():
+        names[kinematics] = f"bifurcation_{kinematics}.png"
+        figures.plot_bifurcation(results, report.figure(names[kinematics]))
+    return sections.section_bifurcation(rec, names)
+
+
+FIRST_SECTIONS: tuple[Callable[[Report, Any], str], ...] = (
+    _tables,
+    _geometry,
+    _stability,
+    _hunting,
+    _patches,
+    _bifurcation,
+)  # sections 1-6, in their order (``record``)
+
+
+def _extra_section(report: Report, section: ExtraSection, rec: Any, number: int) -> str:
+    names = {}
+    if section.plot is not None:
+        section.plot(rec, report.figure(section.figure))
+        names[section.key] = section.figure
+    return numbered(section.render(rec, names), number)
 
 
 def stderr_progress(message: str) -> None:
@@ -283,4 +422,12 @@ def stderr_progress(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
-__all__ = ["BOGIE_LOAD", "EXTRA_SECTIONS", "Report", "make_report", "numbered", "stderr_progress"]
+__all__ = [
+    "BOGIE_LOAD",
+    "COSTS",
+    "EXTRA_SECTIONS",
+    "Report",
+    "make_report",
+    "numbered",
+    "stderr_progress",
+]
