@@ -20,6 +20,7 @@ REFUSED = [
     (["spectrum", "run.csv", "--set=wheelset.mass=1"], "spectrum --set"),
     (["spectrum", "run.csv", "--support", "track"], "spectrum --support"),
     (["tables", "--support", "rollers"], "tables --support"),
+    (["compare", "--vehicle", "bogie", "--recompute"], "compare --recompute"),
     (["bifurcation", "--speeds", "10:20:5", "--ramp-rate", "2"], "bifurcation --ramp-rate"),
     (["patch", "--polach-set", "wet"], "patch --polach-set"),
     (["creep-curve", "--creep-model", "fastsim", "--polach-set", "wet"], "--polach-set"),

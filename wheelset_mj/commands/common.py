@@ -199,6 +199,12 @@ INEFFECTIVE_OPTIONS: tuple[tuple[tuple[str, ...], str, Any, str], ...] = (
         lambda a: a.stream,
         "it centres the EN 14363 band of the summary's indices; a --stream run has none",
     ),
+    (
+        ("compare",),
+        "--recompute",
+        is_general_vehicle,
+        "it recomputes the track-vs-rollers report's kept studies; a vehicle's report keeps none",
+    ),
 )
 """(commands, option, has no effect given the parsed args?, what it is for): an option a user
 gave that would change nothing is refused in one line (``refuse_ineffective_options``)."""

@@ -44,8 +44,8 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
         type=int,
         default=None,
         help="worker processes computing the studies side by side (default: every core; 1: "
-        "one after another in this process; the numbers are the same); the single wheelset's "
-        "report",
+        "one after another in this process; the numbers are the same); with --vehicle: the "
+        "processes of its nonlinear sweeps",
     )
     p.set_defaults(handler=run)
 
@@ -91,7 +91,9 @@ def _run(args: argparse.Namespace) -> int:
         from wheelset_mj.output.report.vehicle_report import make_vehicle_report
 
         vehicle, params = vehicle_params_from_args(args)
-        report, _ = make_vehicle_report(params, vehicle, args.out, progress=stderr_progress)
+        report, _ = make_vehicle_report(
+            params, vehicle, args.out, progress=stderr_progress, jobs=args.jobs
+        )
         failed = []
     else:
         params = params_from_args(args)
