@@ -38,7 +38,16 @@ import numpy as np
 
 from contact_plugin.component.views import _view5
 from contact_plugin.kernel_cache import njit
-from contact_plugin.mechanics.table_law import CreepTable, table_at, table_law_at_nb, table_law_ref
+from contact_plugin.mechanics.table_law import (
+    RAY_INNER,
+    CreepTable,
+    _coulomb_bound,
+    _ray,
+    rigid_slip_limit_nb,
+    table_at,
+    table_law_at_nb,
+    table_law_ref,
+)
 
 __all__ = [
     "AT_AB_MATCH",
@@ -62,13 +71,19 @@ class TableSlot(IntEnum):
     NU = 4  # Poisson's ratio of the table [-]
     LAYOUT = 5  # TABLE_LAYOUT: this layout (an array of another is refused: NaN forces)
     AT_AB = 6  # a/b of the table interpolated in a/b after the nodes; 0: none [-]
+    SIZE = 7  # length of the whole packed array (shorter: NaN forces)
+    AT = 8  # offset of the table at AT_AB (when AT_AB > 0)
+    XI_SEARCH = 9  # offsets of the xi', eta', phi' search data (when AT_AB > 0)
+    ETA_SEARCH = 10
+    PHI_SEARCH = 11
 
 
 TABLE_HEADER = len(TableSlot)
-TABLE_LAYOUT = 2.0  # the layout of this module's docstring
+TABLE_LAYOUT = 3.0  # the layout of this module's docstring
 # a/b within this (relative) of the header's AT_AB reads the table interpolated at it; a pair
 # whose patch shape is fixed computes a/b = A1 N^(1/3) / (B1 N^(1/3)) within a few ulp of it
 AT_AB_MATCH = 1e-13
+SEARCH_CELLS_MAX = 1024  # cells of an axis's interval index (module docstring)
 
 
 def pack_table(table: CreepTable, a_over_b: float | None = None) -> np.ndarray:
@@ -80,12 +95,41 @@ def pack_table(table: CreepTable, a_over_b: float | None = None) -> np.ndarray:
     small = min(head[1:]) < 4  # an axis of fewer than four nodes: the 4-D lookup's own loop
     if small:
         at_ab = 0.0
-    parts = [np.array([*head, table.poisson_ratio, TABLE_LAYOUT, at_ab], dtype=float)]
-    parts += [np.asarray(x, dtype=float) for x in (table.a_over_b, table.xi, table.eta, table.phi)]
+    parts = [np.asarray(x, dtype=float) for x in (table.a_over_b, table.xi, table.eta, table.phi)]
+    o = TABLE_HEADER + sum(x.size for x in parts)
+    at, search = 0, [0, 0, 0]
     if at_ab > 0.0:
+        at = o
         parts.append(table_at(table, at_ab).ravel())
+        o += parts[-1].size
     parts.append(np.ascontiguousarray(table.values, dtype=float).ravel())
-    return np.concatenate(parts)
+    o += parts[-1].size
+    if at_ab > 0.0:
+        for axis, nodes in enumerate((table.xi, table.eta, table.phi)):
+            search[axis] = o
+            parts.append(_search_data(np.asarray(nodes, dtype=float)))
+            o += parts[-1].size
+    header = [*head, table.poisson_ratio, TABLE_LAYOUT, at_ab, o, at, *search]
+    return np.concatenate([np.array(header, dtype=float), *parts])
+
+
+def _search_data(nodes: np.ndarray) -> np.ndarray:
+    """One axis's search data (module docstring): [m, m / (x_n - x_0)], the m cells' first
+    guesses of the interval (the number of nodes below the cell's lower end, less one), then
+    for each start s of a four-node stencil the four 1 / D_j, D_j = prod_{k != j} (x_j - x_k)
+    over the nodes s..s+3 (Lagrange's denominators)."""
+    n = nodes.size
+    span = float(nodes[-1] - nodes[0])
+    m = int(min(SEARCH_CELLS_MAX, max(1, math.ceil(4.0 * span / float(np.diff(nodes).min())))))
+    scale = m / span
+    lower = nodes[0] + np.arange(m) / scale
+    guess = np.searchsorted(nodes, lower, side="left") - 1.0
+    inv = np.empty((n - 3, 4))
+    for s in range(n - 3):
+        x = nodes[s : s + 4]
+        for j in range(4):
+            inv[s, j] = 1.0 / float(np.prod([x[j] - x[k] for k in range(4) if k != j]))
+    return np.concatenate([[m, scale], guess, inv.ravel()])
 
 
 def unpack_table(law: np.ndarray) -> CreepTable:
@@ -113,13 +157,19 @@ def table_creep_nb(law, a, b, normal_load, mu, shear_modulus, poisson_ratio, vx,
     ``AT_AB_MATCH`` of the header's AT_AB the table interpolated at it is read (64 nodes per
     lookup, not 256). NaN for a ``law`` of another layout or too short for its header's
     counts."""
-    if law.shape[0] < TABLE_HEADER or law[TableSlot.LAYOUT] != TABLE_LAYOUT:
+    if (
+        law.shape[0] < TABLE_HEADER
+        or law[TableSlot.LAYOUT] != TABLE_LAYOUT
+        or not law.shape[0] >= law[TableSlot.SIZE]
+    ):
         return math.nan, math.nan, math.nan, math.nan
+    at_ab = law[TableSlot.AT_AB]
+    if at_ab > 0.0 and abs(a / b - at_ab) <= AT_AB_MATCH * at_ab:
+        return _law_at_ab(law, a, b, normal_load, mu, shear_modulus, vx, vy, spin, nx, ny)
     na = int(law[TableSlot.N_AB])
     nxi = int(law[TableSlot.N_XI])
     ne = int(law[TableSlot.N_ETA])
     nphi = int(law[TableSlot.N_PHI])
-    at_ab = law[TableSlot.AT_AB]
     o = TABLE_HEADER
     ab_nodes = law[o : o + na]
     o += na
@@ -133,17 +183,116 @@ def table_creep_nb(law, a, b, normal_load, mu, shear_modulus, poisson_ratio, vx,
     cells = float(na) * plane + (plane if at_ab > 0.0 else 0.0)
     if min(na, nxi, ne, nphi) < 1 or not cells <= law.shape[0] - o:
         return math.nan, math.nan, math.nan, math.nan
-    plane_size = nxi * ne * nphi * 4
     at = _view5(law, o, 1, 0, ne, nphi, 4)[0]  # empty: the four-dimensional table
     if at_ab > 0.0:
-        if abs(a / b - at_ab) <= AT_AB_MATCH * at_ab:
-            at = _view5(law, o, 1, nxi, ne, nphi, 4)[0]
-        o += plane_size
+        o += nxi * ne * nphi * 4
     values = _view5(law, o, na, nxi, ne, nphi, 4)  # no reshape per call (component.views)
     return table_law_at_nb(
         ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, at, a, b, normal_load, mu,
         shear_modulus, poisson_ratio, vx, vy, spin, nx, ny,
     )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _stencil_at(law, nodes, n, search, v):  # type: ignore[no-untyped-def]
+    """``table_law._stencil`` on the packed array: (start, w0, w1, w2, w3) of the four nodes
+    law[nodes + start ...] around v (start = -1 off the axis) from the axis's search data at
+    ``search`` (``_search_data``): the interval from the cell index, then at most a step or two
+    to the exact one (searchsorted's), and the stored Lagrange denominators."""
+    x_lo = law[nodes]
+    if not (x_lo <= v <= law[nodes + n - 1]):
+        return -1, 0.0, 0.0, 0.0, 0.0
+    m = int(law[search])
+    cell = min(int((v - x_lo) * law[search + 1]), m - 1)
+    i = int(law[search + 2 + cell])  # the last node below v (-1: none), to within a step
+    while i >= 0 and law[nodes + i] >= v:
+        i -= 1
+    while i + 1 < n and law[nodes + i + 1] < v:
+        i += 1
+    start = min(max(i - 1, 0), n - 4)
+    p = nodes + start
+    d0, d1, d2, d3 = v - law[p], v - law[p + 1], v - law[p + 2], v - law[p + 3]
+    q = search + 2 + m + 4 * start
+    d01, d23 = d0 * d1, d2 * d3
+    return (
+        start,
+        d1 * d23 * law[q],
+        d0 * d23 * law[q + 1],
+        d01 * d3 * law[q + 2],
+        d01 * d2 * law[q + 3],
+    )
+
+
+@njit(cache=True, inline="always")
+def _forces_at_ab(law, xi, eta, phi):  # type: ignore[no-untyped-def]
+    """``table_law.table_forces_nb`` on the packed table at the pair's a/b: the symmetries,
+    the three stencils, the 4 x 4 x 4 nodes by direct indexing (each innermost 4 x 4, phi'
+    nodes x outputs, is 16 contiguous numbers), the Coulomb bound; zeros off the table."""
+    s_all = 1.0
+    if phi < 0.0:
+        xi, eta, phi, s_all = -xi, -eta, -phi, -1.0
+    s_x = 1.0
+    if xi < 0.0:
+        xi, s_x = -xi, -1.0
+    nxi, ne, nphi = int(law[TableSlot.N_XI]), int(law[TableSlot.N_ETA]), int(law[TableSlot.N_PHI])
+    o_xi = TABLE_HEADER + int(law[TableSlot.N_AB])
+    i1, b0, b1, b2, b3 = _stencil_at(law, o_xi, nxi, int(law[TableSlot.XI_SEARCH]), xi)
+    i2, c0, c1, c2, c3 = _stencil_at(law, o_xi + nxi, ne, int(law[TableSlot.ETA_SEARCH]), eta)
+    i3, d0, d1, d2, d3 = _stencil_at(
+        law, o_xi + nxi + ne, nphi, int(law[TableSlot.PHI_SEARCH]), phi
+    )
+    if i1 < 0 or i2 < 0 or i3 < 0:
+        return 0.0, 0.0, 0.0, 0.0
+    row = nphi * 4
+    base = int(law[TableSlot.AT]) + ((i1 * ne + i2) * nphi + i3) * 4
+    o0 = o1 = o2 = o3 = 0.0
+    for j in range(4):
+        wj = b0 if j == 0 else b1 if j == 1 else b2 if j == 2 else b3
+        for k in range(4):
+            w = wj * (c0 if k == 0 else c1 if k == 1 else c2 if k == 2 else c3)
+            r = base + (j * ne + k) * row
+            o0 += w * (d0 * law[r] + d1 * law[r + 4] + d2 * law[r + 8] + d3 * law[r + 12])
+            o1 += w * (d0 * law[r + 1] + d1 * law[r + 5] + d2 * law[r + 9] + d3 * law[r + 13])
+            o2 += w * (d0 * law[r + 2] + d1 * law[r + 6] + d2 * law[r + 10] + d3 * law[r + 14])
+            o3 += w * (d0 * law[r + 3] + d1 * law[r + 7] + d2 * law[r + 11] + d3 * law[r + 15])
+    o0, o1 = _coulomb_bound(o0, o1)
+    return s_all * s_x * o0, s_all * o1, s_all * o2, o3
+
+
+@njit(cache=True, inline="always")
+def _law_at_ab(law, a, b, normal_load, mu, shear_modulus, vx, vy, spin, nx, ny):  # type: ignore[no-untyped-def]
+    """``table_law.table_law_at_nb`` for a / b at the header's AT_AB (inside the table by
+    ``pack_table``): the same normalisation, edge scale and ray, on the packed array."""
+    c = math.sqrt(a * b)
+    k = shear_modulus * c * c / (mu * normal_load)
+    xi, eta, phi = k * vx, k * vy, k * c * spin
+    o_xi = TABLE_HEADER + int(law[TableSlot.N_AB])
+    nxi, ne = int(law[TableSlot.N_XI]), int(law[TableSlot.N_ETA])
+    o_phi = o_xi + nxi + ne
+    # table_law._edge_scale on the packed nodes
+    sx, sy, sp = (-xi, -eta, -phi) if phi < 0.0 else (xi, eta, phi)
+    t = 1.0
+    x_hi, e_lo, e_hi = law[o_xi + nxi - 1], law[o_xi + nxi], law[o_phi - 1]
+    p_hi = law[o_phi + int(law[TableSlot.N_PHI]) - 1]
+    if abs(sx) > x_hi:
+        t = min(t, x_hi / abs(sx))
+    if sy > e_hi:
+        t = min(t, e_hi / sy)
+    if sy < e_lo:
+        t = min(t, e_lo / sy)
+    if sp > p_hi:
+        t = min(t, p_hi / sp)
+    mun = mu * normal_load
+    if t >= 1.0:
+        fx, fy, fm, adh = _forces_at_ab(law, xi, eta, phi)
+        return mun * fx, mun * fy, mun * c * fm, adh
+    t *= 1.0 - 1e-12
+    fx, fy, fm, adh = _forces_at_ab(law, t * xi, t * eta, t * phi)
+    h = RAY_INNER * t
+    gx, gy, gm, _ = _forces_at_ab(law, h * xi, h * eta, h * phi)
+    rx, ry, rm = rigid_slip_limit_nb(a / b, xi, eta, phi, nx, ny)
+    fx, fy = _coulomb_bound(_ray(fx, gx, rx, t), _ray(fy, gy, ry, t))
+    return mun * fx, mun * fy, mun * c * _ray(fm, gm, rm, t), adh * t
 
 
 # the twin of ``table_creep_nb`` on an unpacked table (the kernel unpacks, then is the table law's)
