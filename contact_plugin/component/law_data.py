@@ -83,6 +83,7 @@ TABLE_LAYOUT = 3.0  # the layout of this module's docstring
 # a/b within this (relative) of the header's AT_AB reads the table interpolated at it; a pair
 # whose patch shape is fixed computes a/b = A1 N^(1/3) / (B1 N^(1/3)) within a few ulp of it
 AT_AB_MATCH = 1e-13
+_U = tuple(np.uint64(i) for i in range(16))  # unsigned offsets within a 4 x 4 block
 SEARCH_CELLS_MAX = 1024  # cells of an axis's interval index (module docstring)
 
 
@@ -250,11 +251,15 @@ def _forces_at_ab(law, xi, eta, phi):  # type: ignore[no-untyped-def]
         wj = b0 if j == 0 else b1 if j == 1 else b2 if j == 2 else b3
         for k in range(4):
             w = wj * (c0 if k == 0 else c1 if k == 1 else c2 if k == 2 else c3)
-            r = base + (j * ne + k) * row
-            o0 += w * (d0 * law[r] + d1 * law[r + 4] + d2 * law[r + 8] + d3 * law[r + 12])
-            o1 += w * (d0 * law[r + 1] + d1 * law[r + 5] + d2 * law[r + 9] + d3 * law[r + 13])
-            o2 += w * (d0 * law[r + 2] + d1 * law[r + 6] + d2 * law[r + 10] + d3 * law[r + 14])
-            o3 += w * (d0 * law[r + 3] + d1 * law[r + 7] + d2 * law[r + 11] + d3 * law[r + 15])
+            r = np.uint64(base + (j * ne + k) * row)  # unsigned: no negative-index fix-up
+            o0 += w * (d0 * law[r] + d1 * law[r + _U[4]] + d2 * law[r + _U[8]]
+                       + d3 * law[r + _U[12]])  # fmt: skip
+            o1 += w * (d0 * law[r + _U[1]] + d1 * law[r + _U[5]] + d2 * law[r + _U[9]]
+                       + d3 * law[r + _U[13]])  # fmt: skip
+            o2 += w * (d0 * law[r + _U[2]] + d1 * law[r + _U[6]] + d2 * law[r + _U[10]]
+                       + d3 * law[r + _U[14]])  # fmt: skip
+            o3 += w * (d0 * law[r + _U[3]] + d1 * law[r + _U[7]] + d2 * law[r + _U[11]]
+                       + d3 * law[r + _U[15]])  # fmt: skip
     o0, o1 = _coulomb_bound(o0, o1)
     return s_all * s_x * o0, s_all * o1, s_all * o2, o3
 
