@@ -16,7 +16,13 @@ pair's nominal a/b = A1/B1, which a pair of fixed patch shape keeps for the whol
 the values (n_ab, n_xi, n_eta, n_phi, 4), all in C order. A lookup at a / b within
 ``AT_AB_MATCH`` of at_ab reads the 64 nodes around it in the interpolated table, any other
 (a profile pair's contact points) the 256 of the four-dimensional one; the two agree within
-a few 1e-15 of mu N. A table with an axis of fewer than four nodes is packed without it.
+a few 1e-15 of mu N. With the table at at_ab come, after the values, the search data of the
+xi', eta' and phi' axes (``_search_data``: m uniform cells over the axis, each with the interval
+below its lower end, then the four Lagrange denominators 1 / D_j of every four-node stencil),
+so that a lookup at at_ab finds each interval in a step or two and divides nowhere; the header
+holds the array's whole length (SIZE) and the offsets of the table at at_ab and of the search
+data, so that lookup indexes the array directly, with no view. A table with an axis of fewer
+than four nodes is packed without the table at at_ab and the search data.
 
 ``table_creep_nb`` is the law from the packed array: the table law's own kernel
 (``table_law.table_law_nb``: the normalisation of its module docstring, ``table_forces_nb``'s
@@ -25,7 +31,8 @@ its documented fallback, FASTSIM on the pair's grid (``ContactParam.NX``, ``NY``
 default, the table law's))
 on the unpacked views; ``table_creep_ref`` is its twin on the unpacked table
 (``table_law.table_law_ref``). An array too short to be a table, or of another layout (its
-LAYOUT slot not ``TABLE_LAYOUT``: the five-number header before it), gives NaN forces (a table
+LAYOUT slot not ``TABLE_LAYOUT``: the five-number header before it, layout 2 without the
+search data), gives NaN forces (a table
 law without its table is never silently another law).
 """
 
@@ -195,7 +202,7 @@ def table_creep_nb(law, a, b, normal_load, mu, shear_modulus, poisson_ratio, vx,
 
 
 @njit(cache=True, inline="always")
-def _stencil_at(law, nodes, n, search, v):  # type: ignore[no-untyped-def]
+def _stencil_at(law, nodes, n, search, v):
     """``table_law._stencil`` on the packed array: (start, w0, w1, w2, w3) of the four nodes
     law[nodes + start ...] around v (start = -1 off the axis) from the axis's search data at
     ``search`` (``_search_data``): the interval from the cell index, then at most a step or two
@@ -225,7 +232,7 @@ def _stencil_at(law, nodes, n, search, v):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, inline="always")
-def _forces_at_ab(law, xi, eta, phi):  # type: ignore[no-untyped-def]
+def _forces_at_ab(law, xi, eta, phi):
     """``table_law.table_forces_nb`` on the packed table at the pair's a/b: the symmetries,
     the three stencils, the 4 x 4 x 4 nodes by direct indexing (each innermost 4 x 4, phi'
     nodes x outputs, is 16 contiguous numbers), the Coulomb bound; zeros off the table."""
@@ -265,7 +272,7 @@ def _forces_at_ab(law, xi, eta, phi):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, inline="always")
-def _law_at_ab(law, a, b, normal_load, mu, shear_modulus, vx, vy, spin, nx, ny):  # type: ignore[no-untyped-def]
+def _law_at_ab(law, a, b, normal_load, mu, shear_modulus, vx, vy, spin, nx, ny):
     """``table_law.table_law_at_nb`` for a / b at the header's AT_AB (inside the table by
     ``pack_table``): the same normalisation, edge scale and ray, on the packed array."""
     c = math.sqrt(a * b)
