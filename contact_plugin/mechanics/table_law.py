@@ -296,8 +296,9 @@ def _coulomb_bound(fx: float, fy: float) -> tuple[float, float]:
     """(fx, fy) scaled back onto the unit circle if outside: |T| <= mu N (Coulomb; the exact
     theory never exceeds it, the cubic interpolation can by up to ~0.5 % at the kink where
     the adhesion area vanishes)."""
-    t = math.sqrt(fx * fx + fy * fy)
-    if t > 1.0:
+    t2 = fx * fx + fy * fy
+    if t2 > 1.0:  # the root only where the bound acts
+        t = math.sqrt(t2)
         return fx / t, fy / t
     return fx, fy
 
