@@ -90,31 +90,38 @@ def test_bifurcation_out_on_a_full_disk_keeps_every_finished_run(tmp_path, capsy
 
 @pytest.mark.slow
 def test_compare_out_on_a_full_disk_keeps_the_finished_studies(tmp_path, capsys, full_disk):
-    """Every atomic write refused: the report stops at its first figure (after three
-    studies), in one line naming it; the three studies are kept and read back without being
-    computed; an old report.md is untouched."""
+    """Every atomic write refused: the report stops at the first figure it draws (the linear
+    stability is computed first, then the longest study), in one line naming it and the
+    studies kept; those are kept whole and read back without being computed; an old
+    report.md is untouched."""
+    import re
+
     from wheelset_mj.config.params import REFERENCE_PARAMS, load_params
-    from wheelset_mj.output.report.study_cache import StudyCache
+    from wheelset_mj.output.report.study_cache import FOLDER, StudyCache
 
     out = tmp_path / "report"
     out.mkdir()
     (out / "report.md").write_text(OLD)
-    code = main(["compare", "--out", str(out), "--no-recordings"])
+    code = main(["compare", "--out", str(out), "--no-recordings", "--jobs", "1"])
     line = one_line_error(capsys.readouterr().err)
-    figure = out / "stability.png"
     assert code == 2, line
-    assert line.startswith(f"wheelset-mj: error: compare --out {out}: {figure}: cannot write")
-    assert "No space left" in line and f"3 finished studies are kept in {out / '.studies'}" in line
-    assert (out / "report.md").read_text() == OLD and not figure.exists()
-    assert leftovers(out) == [] and leftovers(out / ".studies") == []
+    refused = re.match(
+        rf"wheelset-mj: error: compare --out {re.escape(str(out))}: (\S+\.png): ", line
+    )
+    assert refused is not None, line
+    assert "cannot write" in line and "No space left" in line
+    kept = re.search(rf"(\d+) finished studies are kept in {re.escape(str(out / FOLDER))}", line)
+    assert kept is not None and int(kept.group(1)) >= 1, line
+    assert len(list((out / FOLDER).glob("*.pkl"))) == int(kept.group(1))
+    assert (out / "report.md").read_text() == OLD and not Path(refused.group(1)).exists()
+    assert leftovers(out) == [] and leftovers(out / FOLDER) == []
     cache, params = StudyCache(out), load_params(REFERENCE_PARAMS)
 
     def computed() -> None:
         pytest.fail("a kept study was computed again")
 
-    for name in ("Tables 1-4", "geometry and creepages", "linear stability"):
-        assert cache.get(name, params, computed) is not None
-    assert cache.hits == ["Tables 1-4", "geometry and creepages", "linear stability"]
+    assert cache.get("linear stability", params, computed) is not None
+    assert cache.hits == ["linear stability"]
 
 
 def test_a_study_the_disk_refuses_leaves_no_partial_file(tmp_path, monkeypatch):
