@@ -49,6 +49,7 @@ from contact_plugin.mechanics.table_law import (
     RAY_INNER,
     CreepTable,
     _coulomb_bound,
+    _fold_symmetries,
     _ray,
     rigid_slip_limit_nb,
     table_at,
@@ -236,12 +237,7 @@ def _forces_at_ab(law, xi, eta, phi):
     """``table_law.table_forces_nb`` on the packed table at the pair's a/b: the symmetries,
     the three stencils, the 4 x 4 x 4 nodes by direct indexing (each innermost 4 x 4, phi'
     nodes x outputs, is 16 contiguous numbers), the Coulomb bound; zeros off the table."""
-    s_all = 1.0
-    if phi < 0.0:
-        xi, eta, phi, s_all = -xi, -eta, -phi, -1.0
-    s_x = 1.0
-    if xi < 0.0:
-        xi, s_x = -xi, -1.0
+    xi, eta, phi, s_all, s_x = _fold_symmetries(xi, eta, phi)
     nxi, ne, nphi = int(law[TableSlot.N_XI]), int(law[TableSlot.N_ETA]), int(law[TableSlot.N_PHI])
     o_xi = TABLE_HEADER + int(law[TableSlot.N_AB])
     i1, b0, b1, b2, b3 = _stencil_at(law, o_xi, nxi, int(law[TableSlot.XI_SEARCH]), xi)

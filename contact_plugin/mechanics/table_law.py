@@ -225,16 +225,25 @@ def _general(values, i0, i1, i2, i3, k0, k1, k2, k3, w0, w1, w2, w3):
 
 
 @njit(cache=True, inline="always")
-def _interpolate(ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, at_ab, a_over_b, xi, eta, phi):
-    """``table_forces_nb`` on the table (``values``, 5-D) or, when ``at_ab`` is not empty,
-    on ``at_ab`` (n_xi, n_eta, n_phi, 4): the table already interpolated in a/b at this
-    a_over_b (``component.law_data.pack_table``), 64 nodes in place of 256."""
+def _fold_symmetries(xi: float, eta: float, phi: float) -> tuple[float, float, float, float, float]:
+    """(xi', eta', phi', s_all, s_x) moved into the tabulated half-spaces phi' >= 0, xi' >= 0 by
+    the module docstring's two symmetries; an output F of the folded creepages is
+    (s_all s_x Tx, s_all Ty, s_all Mz) of the given ones."""
     s_all = 1.0
     if phi < 0.0:
         xi, eta, phi, s_all = -xi, -eta, -phi, -1.0
     s_x = 1.0
     if xi < 0.0:
         xi, s_x = -xi, -1.0
+    return xi, eta, phi, s_all, s_x
+
+
+@njit(cache=True, inline="always")
+def _interpolate(ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, at_ab, a_over_b, xi, eta, phi):
+    """``table_forces_nb`` on the table (``values``, 5-D) or, when ``at_ab`` is not empty,
+    on ``at_ab`` (n_xi, n_eta, n_phi, 4): the table already interpolated in a/b at this
+    a_over_b (``component.law_data.pack_table``), 64 nodes in place of 256."""
+    xi, eta, phi, s_all, s_x = _fold_symmetries(xi, eta, phi)
     i1, k1, b0, b1, b2, b3 = _stencil(xi_nodes, xi)
     i2, k2, c0, c1, c2, c3 = _stencil(eta_nodes, eta)
     i3, k3, d0, d1, d2, d3 = _stencil(phi_nodes, phi)
