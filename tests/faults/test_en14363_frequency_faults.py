@@ -45,3 +45,24 @@ def test_with_stream_the_option_has_no_effect(run_cli, tmp_path):
     assert run.code == 2 and run.out == "" and not csv.exists()
     assert "simulate --en14363-frequency has no effect here" in run.err
     assert len(run.err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    ("value", "needles"),
+    [
+        ("0.0", ["scenario key 'en14363_frequency' must be > 0", "got 0"]),
+        ("nan", ["scenario key 'en14363_frequency' must be finite"]),
+        ('"5"', ["scenario key 'en14363_frequency' must be a number"]),
+        ("48.0", ["scenario key 'en14363_frequency' 48 Hz", "Nyquist frequency 50 Hz"]),
+    ],
+)
+def test_a_bad_band_centre_in_a_scenario_file_names_its_key(run_cli, tmp_path, value, needles):
+    scenario = tmp_path / "band.toml"
+    text = f"speed = 30.0\nduration = 0.01\nsample_rate = 100.0\nen14363_frequency = {value}\n"
+    scenario.write_text(text)
+    run = run_cli(["simulate", str(scenario), "--json"])
+    assert run.code == 2 and run.out == ""
+    lines = run.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("wheelset-mj: error: "), run.err
+    for needle in needles:
+        assert needle in lines[0]

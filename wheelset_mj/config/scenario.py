@@ -29,6 +29,8 @@ A scenario holds what a run needs beyond the parameter set (all keys optional)::
     wheel_flat = [0.04, 2e-4]                     # a wheel flat: length, depth [m]
     roller_roundness = "rollers.csv"              # measured roundness (angle, radius_deviation;
     wheel_roundness = "wheels.csv"                # relative to the scenario file)
+    en14363_frequency = 1.7                       # EN 14363's band centre f0 [Hz], > 0; as
+                                                  # simulate --en14363-frequency (which wins)
     [outputs]
     rrd = "run.rrd"                               # recording (relative to the working directory)
     csv = "run.csv"
@@ -110,6 +112,7 @@ class Scenario:
     roller_roundness: str | None = None
     wheel_roundness: str | None = None
     curve: dict[str, Any] = field(default_factory=dict)
+    en14363_frequency: float | None = None
 
     def with_updates(self, **changes: Any) -> Scenario:
         """A copy with the non-None ``changes`` applied and validated (CLI flags; a key of
@@ -244,6 +247,9 @@ def validate_scenario(s: Scenario) -> Scenario:
         roller_roundness=_optional_text("roller_roundness", s.roller_roundness),
         wheel_roundness=_optional_text("wheel_roundness", s.wheel_roundness),
         curve=_curve_table(s.curve),
+        en14363_frequency=None
+        if s.en14363_frequency is None
+        else _number("en14363_frequency", s.en14363_frequency, positive=True),
     )
 
 

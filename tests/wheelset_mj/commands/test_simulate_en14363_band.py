@@ -89,6 +89,17 @@ def test_the_user_s_f0_is_the_band_centre(run_cli):
     assert payload["en14363_sum_y_rms_max"] > 0.0
 
 
+def test_the_scenario_file_s_f0_is_the_band_centre_and_the_flag_wins(run_cli, tmp_path):
+    scenario = tmp_path / "band.toml"
+    scenario.write_text("en14363_frequency = 3.25\n")
+    from_file = _payload(run_cli, str(scenario), *IRREGULAR)
+    assert from_file["en14363_frequency"] == 3.25
+    assert from_file["en14363_frequency_source"] == "user"
+    from_flag = _payload(run_cli, str(scenario), *IRREGULAR, "--en14363-frequency", "4.5")
+    assert from_flag["en14363_frequency"] == 4.5 and from_flag["en14363_frequency_source"] == "user"
+    assert from_file["en14363_sum_y_rms_max"] != from_flag["en14363_sum_y_rms_max"]
+
+
 def test_a_payload_without_the_new_keys_still_validates(run_cli):
     payload = _payload(run_cli, "--duration", "0.05")
     former = {k: v for k, v in payload.items() if k not in NEW_KEYS}
