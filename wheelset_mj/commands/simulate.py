@@ -555,15 +555,13 @@ def _run(args: argparse.Namespace) -> int:
         params = params.with_support(scenario.support)
     run = scenario.run  # the one run configuration, from the file and the flags
     user_f0 = None
-    if args.en14363_frequency is not None or scenario.en14363_frequency is not None:
+    from_flag = args.en14363_frequency is not None  # the flag wins over the file's key
+    f0 = args.en14363_frequency if from_flag else scenario.en14363_frequency
+    if f0 is not None:
         from wheelset_mj.analysis.en14363_band import FREQUENCY_OPTION, check_user_frequency
 
-        from_flag = args.en14363_frequency is not None  # the flag wins over the file's key
-        user_f0 = check_user_frequency(
-            args.en14363_frequency if from_flag else scenario.en14363_frequency,
-            run.sample_rate,
-            FREQUENCY_OPTION if from_flag else "scenario key 'en14363_frequency'",
-        )
+        source = FREQUENCY_OPTION if from_flag else "scenario key 'en14363_frequency'"
+        user_f0 = check_user_frequency(f0, run.sample_rate, source)
     if args.axle_torque is not None:
         _check_axle_torque(args.axle_torque, params, run.creep_model)
     motion = _curve_motion(params, scenario, vehicle is not None)
