@@ -33,7 +33,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from enum import Enum
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -51,6 +51,9 @@ from wheelset_mj.analysis.stability.sweep import sweep as closed_sweep
 from wheelset_mj.config.params import Params
 from wheelset_mj.dofs import Dof
 from wheelset_mj.errors import ParameterError
+
+if TYPE_CHECKING:
+    from wheelset_mj.sim.simulation import Simulation
 
 DEFAULT_AMPLITUDE = 3.0e-3  # [m], amplitude of the equivalent conicity used as lambda
 SETTLE_TIME = 0.1  # [s], settling of the centred rolling pose before the linearisation
@@ -117,14 +120,21 @@ def profile_factory(
     params: Params,
     profiles: ProfileContactSetup | None = None,
     settle_time: float = SETTLE_TIME,
+    reuse: bool = True,
 ) -> Callable[[float], any_model.RollingState]:
     """``V -> RollingState`` of the wheelset with profile pairs (``params``' ``[profiles]``,
     or ``profiles`` instead, e.g. the dicone written as profiles), linear creep, settled for
-    ``settle_time`` [s] from the centred rolling pose on the profile manifold."""
+    ``settle_time`` [s] from the centred rolling pose on the profile manifold; one compiled
+    model for every speed unless ``reuse=False`` (``any_model.reused_simulation``)."""
     from wheelset_mj.sim.simulation import Simulation
 
+    def make(speed: float) -> Simulation:
+        return Simulation(params, speed, kinematics="exact", profiles=profiles)
+
+    sims = any_model.reused_simulation(make, reuse)
+
     def build(speed: float) -> any_model.RollingState:
-        sim = Simulation(params, speed, kinematics="exact", profiles=profiles)
+        sim = sims(speed)
         any_model.settle(sim.model, sim.data, settle_time)
         lateral = (int(Dof.LATERAL), int(Dof.YAW), int(Dof.ROLL))
         return any_model.RollingState(sim.model, sim.data, float(speed), lateral)

@@ -303,6 +303,8 @@ class Simulation:
                 )
             else:
                 motion = support_motion
+        self._dt_asked = dt  # None: the default step at each speed (``restart_at``)
+        self._fixed_motion = mass is not None or motion is not None  # speed-bound: no restart_at
         self.step_limit = stable_time_step(params, self.speed, flange, self.integrator)
         if dt is None:
             self.dt = self.step_limit.default
@@ -812,6 +814,33 @@ class Simulation:
         else:
             self.data.qvel[Dof.SPIN] += (v - old) / self.params.wheelset.rolling_radius
 
+    def restart_at(self, speed: float) -> None:
+        """The same compiled model at another prescribed speed V [m/s], in the state a new
+        ``Simulation`` of the same arguments at V starts from (the linearisations reuse one
+        model across speeds). A speed reaches the compiled model only through the contact
+        pairs' speed slot, the time step (the default one depends on V; a given ``dt`` is
+        checked against V's stability limit, as at construction) and, on a driven rig, each
+        loop's set point (written by ``reset``); everything else is cleared by
+        ``mj_resetData`` (inputs too) before ``reset()``. Refused with a support motion
+        (irregularity, roundness, curve) or ``vehicle_mass``, whose state is built for one
+        speed."""
+        v = float(speed)
+        if not (math.isfinite(v) and 0.0 < v <= MAX_SPEED):
+            raise ScenarioError(
+                f"restart_at: speed must be in (0, {MAX_SPEED:g}] m/s, got {speed!r}"
+            )
+        if self._fixed_motion:
+            raise ScenarioError(
+                "restart_at: this run's support motion or vehicle_mass is built for its speed; "
+                "build a new Simulation at the other speed"
+            )
+        limit = self._step_limit_at(v)
+        self.dt = limit.default if self._dt_asked is None else limit.check(float(self._dt_asked))
+        self.step_limit, self.speed, self._checked_speed = limit, v, v
+        self.model.opt.timestep = self.dt
+        mujoco.mj_resetData(self.model, self.data)
+        self.reset()
+
     def _pair_x(self) -> list[float]:
         """Each pair's nominal place along the vehicle (its origin's x) [m]."""
         block = pair_block(self.model)
@@ -1009,6 +1038,20 @@ class Simulation:
             wheel_labels=layout.wheel_labels,
             spin_rates={w: spins[:, k].copy() for k, w in enumerate(layout.wheelsets)},
         )
+
+    def kept_result(self, kept: int, steps: int) -> Result:
+        """The Result of the first ``kept`` samples of the run in progress, status
+        "completed" with ``steps`` the steps taken to its last sample (an observer's
+        ``sample(sim, index)``: ``kept = index + 1``, the verdict of a shorter run of the same
+        start, ``wheelset_mj.analysis.hunting.runs``); refused in a streaming run."""
+        b = self.samples
+        streaming = isinstance(b, RingBuffers) or getattr(b, "ring", False)
+        if streaming or not 1 <= kept <= len(b.time):
+            raise ScenarioError(
+                f"kept_result: kept = {kept} is not 1..{len(b.time)} kept samples of a run "
+                "that keeps them (keep_samples=True)"
+            )
+        return self._result(0, kept, RunStatus.COMPLETED, "completed", steps, 0.0)
 
     def _result(
         self, first: int, kept: int, status: RunStatus, message: str, steps: int, wall: float

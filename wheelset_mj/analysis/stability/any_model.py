@@ -45,6 +45,15 @@ lateral, yaw and roll (a user model's own joint names are invisible to it), and 
 band above its body's drift. The linear critical speed is where the least-damped hunting
 real part crosses zero from below (bracketed on a speed grid, refined by
 ``scipy.optimize.brentq``).
+
+One compiled model per factory. A factory (``wheelset_factory``, ``vehicle_factory``) compiles
+its model at the first speed asked and moves the same model to every later speed
+(``Simulation.restart_at``: the contact pairs' speed, the time step when it is the default,
+a driven rig's set points, then the reset from a cleared ``MjData``), so a factory's states are
+those of a fresh build at each speed, bit for bit (the tests compare every model array, the
+state and the eigenvalues), at a fraction of the cost: building and compiling was three
+quarters of a bogie's critical-speed search. A factory's state is valid until its next call;
+``reuse=False`` builds anew at every speed.
 """
 
 from __future__ import annotations
@@ -53,6 +62,7 @@ import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from enum import Enum
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -64,6 +74,9 @@ from wheelset_mj.config.params import Params
 from wheelset_mj.dofs import Dof
 from wheelset_mj.errors import NumericalError, ParameterError
 
+if TYPE_CHECKING:
+    from wheelset_mj.sim.simulation import Simulation
+
 __all__ = [
     "AnyCriticalSpeed",
     "Conversion",
@@ -73,6 +86,7 @@ __all__ = [
     "critical_speed",
     "eigen",
     "hunting_eigen",
+    "reused_simulation",
     "settle",
     "vehicle_factory",
     "wheelset_factory",
@@ -422,16 +436,37 @@ def settle(model: mujoco.MjModel, data: mujoco.MjData, duration: float) -> None:
     restart_clock(model, data)
 
 
+def reused_simulation(
+    make: Callable[[float], Simulation], reuse: bool = True
+) -> Callable[[float], Simulation]:
+    """``V -> Simulation``: ``make(V)`` at the first call, then the same simulation moved to
+    each later V [m/s] by ``Simulation.restart_at`` (module docstring; ``reuse=False``:
+    ``make(V)`` at every call). The simulation returned is the caller's until the next call."""
+    held: list[Simulation] = []
+
+    def at(speed: float) -> Simulation:
+        if not reuse or not held:
+            held[:] = [make(float(speed))]
+        else:
+            held[0].restart_at(float(speed))
+        return held[0]
+
+    return at
+
+
 def wheelset_factory(
-    params: Params, kinematics: str = "paper", settle_time: float = 0.1
+    params: Params, kinematics: str = "paper", settle_time: float = 0.1, reuse: bool = True
 ) -> Callable[[float], RollingState]:
     """``V -> RollingState`` of the single wheelset of ``params`` (``wheelset_mj.sim.
     Simulation``'s model: track or ideal rollers per ``params.support.kind``, linear creep),
-    settled for ``settle_time`` [s] from the centred rolling pose."""
+    settled for ``settle_time`` [s] from the centred rolling pose; one compiled model for
+    every speed unless ``reuse=False`` (module docstring)."""
     from wheelset_mj.sim.simulation import Simulation
 
+    sims = reused_simulation(lambda v: Simulation(params, v, kinematics=kinematics), reuse)
+
     def build(speed: float) -> RollingState:
-        sim = Simulation(params, speed, kinematics=kinematics)
+        sim = sims(speed)
         settle(sim.model, sim.data, settle_time)
         return RollingState(
             sim.model, sim.data, float(speed), (int(Dof.LATERAL), int(Dof.YAW), int(Dof.ROLL))
@@ -448,20 +483,27 @@ def vehicle_factory(
     settle_time: float = 0.05,
     dt: float | None = None,
     check_rollers: bool = True,
+    reuse: bool = True,
 ) -> Callable[[float], RollingState]:
     """``V -> RollingState`` of any vehicle (``wheelset_mj.vehicles``: a ``VehicleData``, a
     shipped name or a vehicle file) on ``params.support``, built by ``Simulation`` (the same
     model a run steps), settled for ``settle_time`` [s] from the centred rolling start; the
     wheelset bodies (eq 2, the hunting mode's participation) are the vehicle's wheelsets, the
     lateral dofs (the former rule's share, ``min_share``) every body's lateral slides, yaw
-    and roll hinges."""
+    and roll hinges. One compiled model for every speed unless ``reuse=False`` (module
+    docstring)."""
     from wheelset_mj.sim.simulation import Simulation
 
-    def build(speed: float) -> RollingState:
-        sim = Simulation(
+    def make(speed: float) -> Simulation:
+        return Simulation(
             params, speed, creep_model=creep_model, kinematics=kinematics, dt=dt,
             vehicle=vehicle, check_rollers=check_rollers,  # type: ignore[arg-type]
         )  # fmt: skip
+
+    sims = reused_simulation(make, reuse)
+
+    def build(speed: float) -> RollingState:
+        sim = sims(speed)
         settle(sim.model, sim.data, settle_time)
         if sim.fleet is None:  # the single wheelset
             dofs = (int(Dof.LATERAL), int(Dof.YAW), int(Dof.ROLL))

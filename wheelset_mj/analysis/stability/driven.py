@@ -56,6 +56,7 @@ from wheelset_mj.analysis.stability.any_model import (
     RollingState,
     continuous_jacobian,
     critical_speed,
+    reused_simulation,
     settle,
     wheelset_factory,
 )
@@ -180,17 +181,20 @@ def rig_params(
 
 
 def driven_factory(
-    params: Params, kinematics: str = "paper", settle_time: float = SETTLE_TIME
+    params: Params, kinematics: str = "paper", settle_time: float = SETTLE_TIME, reuse: bool = True
 ) -> Callable[[float], RollingState]:
     """``V -> RollingState`` of ``params``' wheelset on its rig (driven or ideal, per
     ``params.rig``), settled for ``settle_time`` [s] from the centred rolling pose with the
-    drive references rebased (module docstring)."""
+    drive references rebased (module docstring); one compiled model for every speed unless
+    ``reuse=False`` (``any_model.reused_simulation``)."""
     if params.support.kind is not SupportKind.ROLLERS or not params.rig_or_ideal.driven:
-        return wheelset_factory(params, kinematics, settle_time)
+        return wheelset_factory(params, kinematics, settle_time, reuse)
     from wheelset_mj.sim.simulation import Simulation
 
+    sims = reused_simulation(lambda v: Simulation(params, v, kinematics=kinematics), reuse)
+
     def build(speed: float) -> RollingState:
-        sim = Simulation(params, speed, kinematics=kinematics)
+        sim = sims(speed)
         model, data = sim.model, sim.data
         settle(model, data, settle_time)
         return RollingState(model, data, float(speed), LATERAL_DOFS)

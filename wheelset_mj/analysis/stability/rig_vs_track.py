@@ -73,11 +73,14 @@ def linear_factory(
     kinematics: str = "exact",
     creep_model: str = "linear",
     check_rollers: bool = True,
+    reuse: bool = True,
 ) -> Callable[[float], RollingState]:
-    """``vehicle_factory`` at ``LINEAR_TIMESTEP`` (``V -> RollingState``)."""
+    """``vehicle_factory`` at ``LINEAR_TIMESTEP`` (``V -> RollingState``; one compiled model
+    for every speed unless ``reuse=False``)."""
     return vehicle_factory(
-        params, vehicle, kinematics, creep_model, dt=LINEAR_TIMESTEP, check_rollers=check_rollers
-    )
+        params, vehicle, kinematics, creep_model, dt=LINEAR_TIMESTEP,
+        check_rollers=check_rollers, reuse=reuse,
+    )  # fmt: skip
 
 
 @dataclass(frozen=True)
