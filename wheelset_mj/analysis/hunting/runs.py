@@ -3,8 +3,13 @@
 A run starts from centred rolling plus an initial lateral displacement v0 [m] (y left) at a
 constant speed V [m/s] and is classified by ``wheelset_mj.analysis.signals.classify_oscillation``
 over its settled part (after ``settle_fraction`` x duration). A verdict that says the transient
-has not settled (growing, converging, irregular) repeats the run from the start twice as long,
-up to ``max_duration`` (default 4 x duration).
+has not settled (growing, converging, irregular) is read again on the run twice as long, up to
+``max_duration`` (default 4 x duration). ``run_one`` does it in ONE run continued, not repeated
+from the start: it runs the longest duration and reads the verdict of each shorter one on the
+samples so far (the same steps from the same start give the same samples, so the verdict at
+each duration is the one its own run gives, bit for bit), stopping at the first that settles;
+a run that derails or diverges on the way gives the verdict of the shortest duration that
+reaches the sample where it stopped (``continued_verdict``).
 
 Any vehicle runs the same way (``RunSpec.vehicle``, ``wheelset_mj.vehicles``): the LEADING
 wheelset (the first of the vehicle file) is displaced by v0, and the signal classified is its
@@ -44,7 +49,7 @@ from wheelset_mj.vehicles.data import VehicleData
 
 if TYPE_CHECKING:
     from wheelset_mj.sim.result import Result
-    from wheelset_mj.sim.simulation import Simulation
+    from wheelset_mj.sim.simulation import RunObserver, Simulation
 
 __all__ = [
     "Branch",
@@ -55,14 +60,17 @@ __all__ = [
     "RunSpec",
     "classify_result",
     "classify_samples",
+    "continued_verdict",
     "UNSETTLED",
     "failed_outcome",
     "outcome_from_record",
     "outcome_to_record",
     "repeat_unsettled",
+    "run_from_start",
     "run_one",
     "spec_key",
     "sweep_run",
+    "verdict_durations",
     "RUN_FIELDS",
 ]
 
@@ -178,11 +186,12 @@ UNSETTLED = (OscillationKind.GROWING, OscillationKind.CONVERGING, OscillationKin
 def run_one(spec: RunSpec) -> RunOutcome:
     """Simulate one spec and classify its settled oscillation (top-level: picklable).
 
-    While the verdict is unsettled (growing, converging, irregular) the run is repeated from
-    the start with twice the duration, up to ``spec.max_duration`` (default 4 x duration);
-    the last verdict stands (``RunOutcome.duration`` says which). A run stopped by Ctrl-C
-    raises ``RunInterrupted``."""
-    return repeat_unsettled(spec, lambda duration: _run_once(spec, duration))
+    While the verdict is unsettled (growing, converging, irregular) it is read again on the
+    run twice as long, up to ``spec.max_duration`` (default 4 x duration), continuing the
+    same run (module docstring): the outcome ``repeat_unsettled`` gives with a run from the
+    start per duration, but for ``wall_time``. The last verdict stands
+    (``RunOutcome.duration`` says which). A run stopped by Ctrl-C raises ``RunInterrupted``."""
+    return continued_verdict(spec, simulation_of(spec))
 
 
 class ClassifySpec(Protocol):
@@ -208,18 +217,98 @@ class ClassifySpec(Protocol):
     def max_duration(self) -> float | None: ...  # [s]; None: 4 x duration
 
 
-def repeat_unsettled(spec: ClassifySpec, run_once: Callable[[float], RunOutcome]) -> RunOutcome:
-    """``run_once(duration)`` from ``spec.duration`` [s], repeated from the start with twice
-    the duration while the verdict is unsettled (``UNSETTLED``), up to ``spec.max_duration``
-    (default 4 x duration); the last verdict stands, ``wall_time`` sums every repeat."""
-    outcome = run_once(spec.duration)
+def verdict_durations(spec: ClassifySpec) -> tuple[float, ...]:
+    """The durations [s] whose verdicts are read in turn while unsettled: ``spec.duration``
+    doubled while within ``spec.max_duration`` (default 4 x duration)."""
     longest = spec.max_duration if spec.max_duration is not None else 4.0 * spec.duration
-    duration, wall = spec.duration, outcome.wall_time
-    while outcome.kind in UNSETTLED and 2.0 * duration <= longest * (1.0 + 1e-12):
-        duration *= 2.0
+    out = [spec.duration]
+    while 2.0 * out[-1] <= longest * (1.0 + 1e-12):
+        out.append(2.0 * out[-1])
+    return tuple(out)
+
+
+def repeat_unsettled(spec: ClassifySpec, run_once: Callable[[float], RunOutcome]) -> RunOutcome:
+    """``run_once(duration)`` for each of ``verdict_durations(spec)`` [s] in turn, each from
+    the start, while the verdict is unsettled (``UNSETTLED``); the last verdict stands,
+    ``wall_time`` sums every repeat (``continued_verdict`` reads the same verdicts on one
+    continued run)."""
+    durations = verdict_durations(spec)
+    outcome = run_once(durations[0])
+    wall = outcome.wall_time
+    for duration in durations[1:]:
+        if outcome.kind not in UNSETTLED:
+            break
         outcome = run_once(duration)
         wall += outcome.wall_time
     return dataclasses.replace(outcome, wall_time=wall)
+
+
+class _VerdictWatch:
+    """A run's observer (``Simulation.RunObserver``) reading the verdict of each shorter
+    duration of ``verdict_durations`` at its last sample, stopping the run at the first that
+    settles. Sample index of a duration D: ``round(D / dt) // stride``, the last one a run of
+    D keeps (``Simulation.run``: ``n_steps // stride + 1`` samples)."""
+
+    def __init__(self, spec: RunSpec, durations: tuple[float, ...]) -> None:
+        self.spec = spec
+        self.durations = durations
+        self.last_index: tuple[int, ...] = ()  # per duration
+        self.stride = 1
+        self.warnings: tuple[int, ...] = ()  # MuJoCo's instability counters at the start
+        self.settled: RunOutcome | None = None
+
+    def start(self, sim: Simulation) -> None:
+        from wheelset_mj.sim.limits import warning_counts
+
+        self.stride = max(1, round(1.0 / (self.spec.run.sample_rate * sim.dt)))
+        self.last_index = tuple(round(d / sim.dt) // self.stride for d in self.durations)
+        self.warnings = warning_counts(sim.data)
+
+    def sample(self, sim: Simulation, index: int) -> None:
+        for duration, last in zip(self.durations[:-1], self.last_index, strict=False):
+            if index == last:
+                partial = sim.kept_result(index + 1, index * self.stride)
+                outcome = classify_result(self.spec, partial, duration)
+                if outcome.kind not in UNSETTLED:
+                    self.settled = outcome
+                    sim.stop("settled")
+                return
+
+    def finish(self, sim: Simulation, result: Result) -> None:
+        pass
+
+    def duration_reaching(self, sim: Simulation, result: Result) -> float:
+        """The shortest duration [s] whose run reaches the sample where ``result`` stopped:
+        its last kept one, or the next after a MuJoCo instability (the state was reset before
+        that sample was kept)."""
+        from wheelset_mj.sim.limits import warning_counts
+
+        kept = int(result.metadata["kept_samples"])
+        stopped = kept if warning_counts(sim.data) != self.warnings else kept - 1
+        for duration, last in zip(self.durations, self.last_index, strict=True):
+            if stopped <= last:
+                return duration
+        return self.durations[-1]
+
+
+def continued_verdict(
+    spec: RunSpec, sim: Simulation, observers: tuple[RunObserver, ...] = ()
+) -> RunOutcome:
+    """``spec``'s outcome from ONE run of ``sim`` (built for ``spec``, ``simulation_of``) for
+    the longest of ``verdict_durations``, the verdict of each shorter one read on its samples
+    so far (module docstring): the outcome of ``repeat_unsettled`` with a run from the start
+    per duration, but for ``wall_time`` (this run's). ``observers``: the run's further
+    observers (after the verdict's own)."""
+    from wheelset_mj.sim.result import RunStatus
+
+    durations = verdict_durations(spec)
+    watch = _VerdictWatch(spec, durations)
+    config = dataclasses.replace(spec.run, duration=durations[-1])
+    result = sim.run_config(config, observers=(watch, *observers))
+    mine = result.status is RunStatus.INTERRUPTED and sim.stop_signal is None
+    if watch.settled is not None and mine:
+        return dataclasses.replace(watch.settled, wall_time=result.wall_time)
+    return classify_result(spec, result, watch.duration_reaching(sim, result))
 
 
 def classify_samples(
@@ -297,7 +386,10 @@ def simulation_of(spec: RunSpec) -> Simulation:
     return Simulation.from_config(spec.params, spec.run, vehicle=spec.vehicle)
 
 
-def _run_once(spec: RunSpec, duration: float) -> RunOutcome:
+def run_from_start(spec: RunSpec, duration: float) -> RunOutcome:
+    """``spec``'s outcome from a run of ``duration`` [s] from its start on a new simulation
+    (``repeat_unsettled(spec, lambda d: run_from_start(spec, d))`` is the reference of
+    ``run_one``)."""
     config = dataclasses.replace(spec.run, duration=duration)
     return classify_result(spec, simulation_of(spec).run_config(config), duration)
 
