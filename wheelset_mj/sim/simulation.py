@@ -379,6 +379,9 @@ class Simulation:
         )
         self.n_pairs = 2 if self.fleet is None else self.fleet.n_pairs
         self._pair_contacts = [pair_contact(self.model, k) for k in range(self.n_pairs)]
+        self._pair_records = (  # the single wheelset's records: a live view found once
+            pair_records(self.data, self.n_pairs) if compiled and self.fleet is None else None
+        )
         self.callback = ContactCallback(self.setup)
         if compiled:
             install_native()
@@ -887,8 +890,8 @@ class Simulation:
         ``forces.WheelOut`` columns) at the current state."""
         if self._fleet_records is not None:  # a view through the block's offsets found once
             return self._fleet_records
-        if self.compiled:
-            return pair_records(self.data, self.n_pairs)
+        if self._pair_records is not None:
+            return self._pair_records
         return self.callback.wheel_outputs
 
     @_one_at_a_time("step")
