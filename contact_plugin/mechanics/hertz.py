@@ -21,7 +21,8 @@ At the paper's nominal contact (dicone on a crowned rail or roller, section 8.3)
 Hertz's solution (K. L. Johnson, *Contact Mechanics*, CUP 1985, section 4.2, eqs 4.37-4.40 and
 3.67-3.70; checked here again: the circle limit gives eq 4.22, sphere on plane). Let ``major``
 be the semi-axis along the direction of the smaller relative curvature and ``k = minor/major``,
-``e^2 = 1 - k^2``, K(e), E(e) the complete elliptic integrals (scipy parameter ``m = e^2``):
+``e^2 = 1 - k^2``, K(e), E(e) the complete elliptic integrals (parameter ``m = e^2``; computed
+by ``contact_plugin.mechanics.elliptic`` from k itself, without scipy):
 
     (larger curvature)/(smaller curvature) = [(major/minor)^2 E(e) - K(e)] / [K(e) - E(e)]
     A + B = p0 E(e) / (E* minor)
@@ -46,6 +47,7 @@ from dataclasses import dataclass
 
 from contact_plugin.errors import ContactInputError, require_positive
 from contact_plugin.kernel_cache import njit
+from contact_plugin.mechanics.elliptic import complete_elliptic
 
 __all__ = [
     "HertzPatch",
@@ -60,11 +62,11 @@ __all__ = [
     "relative_curvatures",
 ]
 
-# Below this m = e^2 the elliptic-integral differences K - E and E/(1-m) - K are evaluated by
-# their power series (divided by m), which avoids the 0/0 of the circular case.
-_SERIES_M = 0.05
-_SERIES_TERMS = 40
 _K_MIN = 1.0e-9  # smallest minor/major ratio solved for (A/B ~ 2e-17)
+_START_EXPONENT = 2.0 / math.pi  # Newton's start k = q^(2/pi) (``_solve_k``)
+_K_START_MAX = 1.0 - 1.0e-3  # a start strictly inside the bracket's upper end
+_STEP_TOL = 1.0e-14  # |Newton step in ln k| at which the root is taken (quadratic: error ~eps)
+_MAX_ITERATIONS = 100  # bisection alone would need about 60 from the bracket [1e-9, 1]
 
 
 @dataclass(frozen=True)
@@ -154,80 +156,64 @@ def nominal_curvatures(
     return relative_curvatures(kw_x, 0.0, 1.0 / rr, 1.0 / rrr)
 
 
-def _series_coefficients() -> tuple[list[float], list[float]]:
-    """Power-series coefficients of (K - E)/m and (E/(1-m) - K)/m in m (times 2/pi)."""
-    c2 = [1.0]  # ((2n)! / (2^2n n!^2))^2
-    for n in range(1, _SERIES_TERMS + 2):
-        c2.append(c2[-1] * ((2.0 * n - 1.0) / (2.0 * n)) ** 2)
-    e_coef = [1.0] + [-c2[n] / (2.0 * n - 1.0) for n in range(1, _SERIES_TERMS + 2)]
-    k_minus_e = [c2[n] * 2.0 * n / (2.0 * n - 1.0) for n in range(1, _SERIES_TERMS + 1)]
-    cum = 0.0
-    cums = []
-    for n in range(_SERIES_TERMS + 1):
-        cum += e_coef[n]
-        cums.append(cum)
-    e_over_minus_k = [cums[n] - c2[n] for n in range(1, _SERIES_TERMS + 1)]
-    return k_minus_e, e_over_minus_k
-
-
-def _poly(coefs: list[float], m: float) -> float:
-    acc = 0.0
-    for c in reversed(coefs):
-        acc = acc * m + c
-    return acc
-
-
-def _elliptic(k: float) -> tuple[float, float, float, float]:
-    """K(e), E(e), (K-E), (E/k^2 - K) for k = minor/major, e^2 = 1 - k^2; stable at k -> 1."""
-    from scipy.special import ellipe, ellipkm1  # deferred: slow imports
-
-    p = k * k  # 1 - m
-    m = 1.0 - p
-    kk = float(ellipkm1(p))  # K(m) evaluated from 1 - m: accurate as m -> 1
-    ee = float(ellipe(m))
-    if m < _SERIES_M:
-        k_minus_e_c, e_over_c = _series_coefficients_cached()
-        half_pi = 0.5 * math.pi
-        d1 = half_pi * m * _poly(k_minus_e_c, m)
-        d2 = half_pi * m * _poly(e_over_c, m)
-        return kk, ee, d1, d2
-    return kk, ee, kk - ee, ee / p - kk
-
-
-_COEF_CACHE: list[tuple[list[float], list[float]]] = []
-
-
-def _series_coefficients_cached() -> tuple[list[float], list[float]]:
-    if not _COEF_CACHE:
-        _COEF_CACHE.append(_series_coefficients())
-    return _COEF_CACHE[0]
-
-
 def _ratio_small_over_large(k: float) -> float:
     """(smaller curvature)/(larger curvature) = (K - E) / (E/k^2 - K) as a function of k."""
     if k >= 1.0:
         return 1.0
-    _, _, d1, d2 = _elliptic(k)
-    return d1 / d2
+    ell = complete_elliptic(k)
+    return ell.k_minus_e * k * k / ell.e_minus_kc2_k
+
+
+def _ratio_and_slope(k: float) -> tuple[float, float]:
+    """(g, d ln g / d ln k) for g(k) = (K - E) / (E/k^2 - K), k in (0, 1).
+
+    With D1 = K - E and D2 = E - k^2 K (so g = k^2 D1 / D2), the derivatives in m = 1 - k^2,
+    dD1/dm = E / (2 k^2) and d(D2/k^2)/dm = (2E - k^2 K) / (2 k^4) (from dK/dm =
+    (E - k^2 K) / (2 m k^2) and dE/dm = (E - K) / (2 m), Abramowitz & Stegun section 17.3),
+    with dm/dln k = -2 k^2 give
+    ``d ln g / d ln k = 1 + E (D1 - D2) / (D1 D2)``: 2 as k -> 0, 3/2 as k -> 1.
+    """
+    ell = complete_elliptic(k)
+    d1, d2 = ell.k_minus_e, ell.e_minus_kc2_k
+    return k * k * d1 / d2, 1.0 + ell.big_e * (d1 - d2) / (d1 * d2)
 
 
 def _solve_k(q: float) -> float:
-    """minor/major ratio k in (0, 1] for q = (smaller curvature)/(larger curvature) in (0, 1]."""
+    """minor/major ratio k in (0, 1] for q = (smaller curvature)/(larger curvature) in (0, 1].
+
+    Newton's method on ln g(k) = ln q in ln k, where the function is close to a straight line
+    (slope 2 for small k, 3/2 near 1), kept inside a bracket [lo, hi] that every evaluation
+    narrows (a step leaving it bisects in ln k instead). Start: Hamrock and Brewe's fit
+    ``k = q^(2/pi)`` (B. J. Hamrock, D. E. Brewe, J. Lubrication Technol. 105 (1983) 171-177:
+    major/minor = (ratio of curvatures)^(2/pi)). Typically 4-6 evaluations of K and E.
+    """
     if q >= 1.0:
         return 1.0
-    if q <= _ratio_small_over_large(_K_MIN):
+    lo, hi = _K_MIN, 1.0  # g(lo) < q < g(hi) = 1
+    if q <= _ratio_and_slope(lo)[0]:
         raise ContactInputError(
             f"curvature ratio {q:g} is too extreme for an elliptical contact (minor/major < 1e-9)"
         )
-
-    # The ratio increases monotonically with k; solve in log k for uniform resolution.
-    def f(t: float) -> float:
-        return _ratio_small_over_large(math.exp(t)) - q
-
-    from scipy.optimize import brentq  # deferred: slow import
-
-    t = brentq(f, math.log(_K_MIN), 0.0, xtol=1e-15, rtol=1e-15, maxiter=200)
-    return math.exp(t)
+    k = max(lo, min(q**_START_EXPONENT, _K_START_MAX))
+    for _ in range(_MAX_ITERATIONS):
+        g, slope = _ratio_and_slope(k)
+        residual = math.log(g / q)  # ln g - ln q without the rounding of ln q (up to 39)
+        if residual == 0.0:
+            return k
+        if residual < 0.0:
+            lo = k
+        else:
+            hi = k
+        step = residual / slope  # in ln k
+        if abs(step) <= _STEP_TOL:
+            return k * math.exp(-step)
+        k_next = k * math.exp(-step)
+        if not (lo < k_next < hi):
+            k_next = math.sqrt(lo * hi)  # bisection in ln k
+        if k_next == k:  # the bracket is two neighbouring floats
+            return k
+        k = k_next
+    return k
 
 
 def hertz_shape(
@@ -246,7 +232,8 @@ def hertz_shape(
     # Major axis along the direction of the smaller curvature.
     q = min(a_cap, b_cap) / max(a_cap, b_cap)
     k = _solve_k(q)
-    kk, ee, _, _ = _elliptic(k)
+    ell = complete_elliptic(k)
+    kk, ee = ell.big_k, ell.big_e
     # minor^3 = 3 N k E(e) / (2 pi E* (A + B)) at N = 1
     minor1 = (3.0 * k * ee / (2.0 * math.pi * e_star * (a_cap + b_cap))) ** (1.0 / 3.0)
     major1 = minor1 / k

@@ -1,10 +1,14 @@
 """Hertz: closed forms (sphere on plane), the cylinder limit, symmetry, the paper's Tables 1-2."""
 
 import math
+import subprocess
+import sys
 
+import numpy as np
 import pytest
 
 from contact_plugin.errors import ContactInputError
+from contact_plugin.mechanics import hertz
 from contact_plugin.mechanics.hertz import (
     effective_modulus,
     hertz_normal_force,
@@ -135,3 +139,85 @@ def test_bad_input(kwargs):
     args.update(kwargs)
     with pytest.raises(ContactInputError):
         hertz_patch(**args)
+
+
+def _reference_ratio(k: float) -> float:
+    """g(k) = (K - E) / (E/k^2 - K) from scipy's K and E where their differences keep their
+    digits (m >= 0.3), else from the power series of K - E and E - (1 - m) K in m
+    (A&S eqs 17.3.11-12; 60 terms, 0.3^60 ~ 1e-31)."""
+    from scipy.special import ellipe, ellipkm1
+
+    m = (1.0 - k) * (1.0 + k)
+    if m >= 0.3:
+        big_k, big_e = float(ellipkm1(k * k)), float(ellipe(m))
+        return (big_k - big_e) / (big_e / (k * k) - big_k)
+    c_prev, c, d1, d2, power = 1.0, 1.0, 0.0, 0.0, 1.0
+    for n in range(1, 61):
+        c_prev, c = c, c * ((2 * n - 1) / (2 * n)) ** 2
+        power *= m
+        d1 += c * 2 * n / (2 * n - 1) * power
+        d2 += (c / (1 - 2 * n) - c + c_prev) * power
+    return k * k * d1 / d2
+
+
+def _reference_k(q: float) -> float:
+    """minor/major for curvature ratio q by scipy's brentq on the reference ratio."""
+    from scipy.optimize import brentq
+
+    return brentq(lambda k: _reference_ratio(k) - q, 1e-9, 1.0 - 1e-16, xtol=1e-300, rtol=1e-15)
+
+
+QS = [float(q) for q in np.logspace(-16.0, 0.0, 161)[:-1]] + [1.0 - 10.0**-j for j in range(1, 15)]
+
+
+def test_shape_solve_equals_the_scipy_solve():
+    """The ellipse ratio k = minor/major and the shape's constants against scipy's elliptic
+    integrals and root finder, over curvature ratios 1e-16 .. 1 - 1e-14 (minor/major from 4e-9
+    to 1): k within 1e-14, the semi-axis and stiffness constants within 1e-14."""
+    from scipy.special import ellipe, ellipkm1
+
+    es = effective_modulus(E, NU)
+    for q in QS:
+        s = hertz_shape(q, 1.0, E, NU)  # A = q <= B = 1: a is the major semi-axis
+        k = s.b_per_cbrt_load / s.a_per_cbrt_load
+        k_ref = _reference_k(q)
+        assert k == pytest.approx(k_ref, rel=1e-14), q
+        big_k, big_e = float(ellipkm1(k_ref * k_ref)), float(ellipe((1 - k_ref) * (1 + k_ref)))
+        minor = (3.0 * k_ref * big_e / (2.0 * math.pi * es * (1.0 + q))) ** (1.0 / 3.0)
+        delta1 = 3.0 * big_k * k_ref / (2.0 * math.pi * minor * es)
+        assert s.b_per_cbrt_load == pytest.approx(minor, rel=1e-14), q
+        assert s.a_per_cbrt_load == pytest.approx(minor / k_ref, rel=1e-14), q
+        assert s.hertz_constant == pytest.approx(delta1**-1.5, rel=1e-14), q
+
+
+def test_shape_solve_takes_few_elliptic_evaluations(monkeypatch):
+    """Newton in ln k from Hamrock and Brewe's start: at most 6 evaluations of K and E per
+    solve (one of them the extreme-ratio check), over the whole range."""
+    calls = []
+    real = hertz.complete_elliptic
+    monkeypatch.setattr(hertz, "complete_elliptic", lambda k: calls.append(k) or real(k))
+    worst = 0
+    for q in QS:
+        calls.clear()
+        hertz._solve_k(q)
+        worst = max(worst, len(calls))
+    assert worst <= 6
+
+
+def test_too_extreme_a_curvature_ratio_is_refused():
+    """minor/major below 1e-9 (A/B below about 2e-17): a line contact, outside Hertz."""
+    with pytest.raises(ContactInputError, match="too extreme"):
+        hertz_shape(1e-18, 1.0, E, NU)
+
+
+def test_the_shape_solve_imports_no_scipy():
+    """The solve runs at every simulation's start: it must not pull scipy in (about half a
+    second to import)."""
+    probe = (
+        "import sys\n"
+        "from contact_plugin.mechanics.hertz import hertz_patch\n"
+        "hertz_patch(1.0863, 1.6667, 7936.3, 2.1e11, 0.3)\n"
+        "print(sorted(m for m in sys.modules if m.startswith(('scipy.special', 'scipy.optimize'))))"
+    )
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
