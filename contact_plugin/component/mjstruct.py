@@ -93,13 +93,15 @@ def _pointer_offsets(
 
     The struct is read in small chunks and no further than one chunk past the last field
     found, so the scan never runs far beyond the struct's end."""
-    targets = {name: np.uint64(array.ctypes.data) for name, array in arrays.items()}
-    hits: dict[str, list[int]] = {name: [] for name in targets}
+    names = list(arrays)
+    targets = np.array([arrays[name].ctypes.data for name in names], dtype=np.uint64)
+    hits: dict[str, list[int]] = {name: [] for name in names}
     offset, extra = 0, 1
     while offset < limit and extra >= 0:
         chunk = np.frombuffer(ctypes.string_at(struct_address + offset, _CHUNK_BYTES), np.uint64)
-        for name, value in targets.items():
-            hits[name].extend(int(i) * 8 + offset for i in np.nonzero(chunk == value)[0])
+        slots, which = np.nonzero(chunk[:, None] == targets)  # every target in one comparison
+        for slot, j in zip(slots.tolist(), which.tolist(), strict=True):
+            hits[names[j]].append(offset + 8 * slot)
         offset += _CHUNK_BYTES
         if all(hits.values()):
             extra -= 1
@@ -125,9 +127,9 @@ def _names_offset(model: mujoco.MjModel) -> int:
     offset = 0
     while offset < _SCAN_LIMIT and not (hits and offset > hits[-1] + _CLUSTER_BYTES):
         chunk = np.frombuffer(ctypes.string_at(model._address + offset, _CHUNK_BYTES), np.uint64)
-        for i, value in enumerate(chunk.tolist()):
-            inside = low <= value and value + len(names) <= high
-            if inside and ctypes.string_at(value, len(names)) == names:
+        inside = np.nonzero((chunk >= low) & (chunk <= high - len(names)))[0]
+        for i in inside.tolist():
+            if ctypes.string_at(int(chunk[i]), len(names)) == names:
                 hits.append(offset + 8 * i)
         offset += _CHUNK_BYTES
     if not hits:
@@ -138,14 +140,17 @@ def _names_offset(model: mujoco.MjModel) -> int:
 def _time_offset(data: mujoco.MjData) -> int:
     """Offset of the ``mjtNum time`` field: the one slot holding a sentinel time."""
     sentinel = 1234.56789012345
+    pattern = np.float64(sentinel).tobytes()
     data.time = sentinel
     offset = 0
     while offset < _SCAN_LIMIT:
-        chunk = np.frombuffer(ctypes.string_at(data._address + offset, _CHUNK_BYTES), np.float64)
-        hits = np.nonzero(chunk == sentinel)[0]
-        if hits.size:
+        chunk = ctypes.string_at(data._address + offset, _CHUNK_BYTES)
+        at = chunk.find(pattern)
+        while at >= 0 and at % 8:  # an 8-byte slot only
+            at = chunk.find(pattern, at + 1)
+        if at >= 0:
             data.time = 0.0
-            return offset + int(hits[0]) * 8
+            return offset + at
         offset += _CHUNK_BYTES
     raise RuntimeError("could not locate mjData.time")
 
