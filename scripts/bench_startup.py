@@ -61,12 +61,15 @@ p1 = time.perf_counter()
 gc_import = gc_time[0]
 spans = {"guard": 0.0, "offsets": 0.0}
 loads = []
+inside = []
 def timed(name, function):
     def wrapper(*args, **kwargs):
         start = time.perf_counter()
+        inside.append(name)
         try:
             return function(*args, **kwargs)
         finally:
+            inside.pop()
             spans[name] += time.perf_counter() - start
     return wrapper
 simulation.stable_time_step = timed("guard", simulation.stable_time_step)
@@ -77,16 +80,18 @@ def timed_load(self, *args):
     try:
         return load_overload(self, *args)
     finally:
-        loads.append(time.perf_counter() - start)
+        loads.append((time.perf_counter() - start, "guard" in inside))
 kernel_cache.CodeKeyedCache.load_overload = timed_load
 params = load_params()
 p2 = time.perf_counter()
 Simulation(params, 30.0)
 p3 = time.perf_counter()
+in_guard = sum(t for t, g in loads if g)
 print(json.dumps(dict(
-    t0=T0, t_end=time.time(), load=p1 - p0, simulation=p3 - p2, guard=spans["guard"],
-    offsets=spans["offsets"], n_loads=len(loads), first_load=loads[0] if loads else 0.0,
-    other_loads=sum(loads[1:]), gc_import=gc_import, gc_total=gc_time[0],
+    t0=T0, t_end=time.time(), load=p1 - p0, simulation=p3 - p2,
+    guard=spans["guard"] - in_guard, offsets=spans["offsets"], n_loads=len(loads),
+    first_load=loads[0][0] if loads else 0.0, other_loads=sum(t for t, _ in loads[1:]),
+    gc_import=gc_import, gc_total=gc_time[0],
 )))
 """
 
@@ -179,7 +184,7 @@ def main() -> None:
     print(_line("- interpreter start", column["start"]))
     print(_line("- import", column["load"], "from wheelset_mj import Simulation, load_params"))
     print(_line("- Simulation()", column["simulation"]))
-    print(_line("  - time-step guard", column["guard"], "Hertz + Kalker at the nominal contact"))
+    print(_line("  - time-step guard", column["guard"], "Hertz + Kalker, without kernel loads"))
     loads = int(statistics.median(column["n_loads"]))
     print(_line("  - first kernel load", column["first_load"], "with numba's one-time setup"))
     print(_line(f"  - other kernel loads ({loads - 1})", column["other_loads"]))

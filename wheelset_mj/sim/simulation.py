@@ -93,6 +93,7 @@ from wheelset_mj.models.builder import (
 from wheelset_mj.models.rig import AXLE_MOTOR, DrivenRig, build_scene, is_driven
 from wheelset_mj.sim import signals
 from wheelset_mj.sim.contact_callback import ContactCallback, installed
+from wheelset_mj.sim.heap import freeze_imports
 from wheelset_mj.sim.law_faults import raised_message, watch_law
 from wheelset_mj.sim.limits import (
     WarningWatch,
@@ -1135,3 +1136,6 @@ def _build_with_pairs(
     roller_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, ROLLER_BODY)
     roller_mocap = int(model.body_mocapid[roller_id]) if roller_id >= 0 else -1
     return BuiltModel(model=model, spec=spec, wheelset_body=body_id, roller_mocap=roller_mocap)
+
+
+freeze_imports()  # the objects of the imports above live as long as the process
