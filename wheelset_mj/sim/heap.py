@@ -1,7 +1,7 @@
 """The objects the simulation layer's import leaves behind, kept out of the garbage collector.
 
 Importing ``wheelset_mj.sim.simulation`` loads MuJoCo, numba, numpy and about a hundred modules of
-this package and of ``contact_plugin``: some 1.4e5 container objects the collector tracks
+this package and of ``contact_plugin``: about 9e4 container objects the collector tracks
 (module dictionaries, classes, functions, numba's types and dispatchers). They live as long as
 the process, yet every full collection walks them, and the interpreter's shutdown collects and
 frees them one by one. ``freeze_imports()`` moves what is alive at the end of that import into
