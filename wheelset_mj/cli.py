@@ -107,6 +107,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             signum = signals.consume()  # or reported by the command itself (code != 0)
             if code == 0:
                 return _interrupted(signum)
+    from wheelset_mj.sim.heap import freeze_before_exit
+
+    freeze_before_exit()  # the process ends now: its last collection need not walk the imports
     return code
 
 

@@ -93,7 +93,6 @@ from wheelset_mj.models.builder import (
 from wheelset_mj.models.rig import AXLE_MOTOR, DrivenRig, build_scene, is_driven
 from wheelset_mj.sim import signals
 from wheelset_mj.sim.contact_callback import ContactCallback, installed
-from wheelset_mj.sim.heap import freeze_imports
 from wheelset_mj.sim.law_faults import raised_message, watch_law
 from wheelset_mj.sim.limits import (
     WarningWatch,
@@ -1184,4 +1183,3 @@ def _build_with_pairs(
     return BuiltModel(model=model, spec=spec, wheelset_body=body_id, roller_mocap=roller_mocap)
 
 
-freeze_imports()  # the objects of the imports above live as long as the process
