@@ -56,6 +56,8 @@ from contact_plugin.kernel_cache import njit
 from contact_plugin.mechanics.fastsim_scratch import SCRATCH, stack_empty_2d, stack_vector
 from contact_plugin.mechanics.kalker import kalker_coefficients
 
+LANE_GROUP = 8  # the march's lanes per vectorised iteration (two AVX2 vectors): blocks pad to it
+
 __all__ = [
     "FastsimResult",
     "Flexibility",
@@ -135,22 +137,41 @@ def _pressure(scale: float, h: float, x: float, a: float, inv_a2: float, ellipti
     return scale * (h * h - x * x) * inv_a2
 
 
-@njit(cache=True, error_model="numpy")
-def _pressure_scale(
-    a: float, b: float, normal_load: float, nx: int, ny: int, elliptic: bool
+@njit(cache=True, inline="always")
+def _strip_shape(j0: int, m: int, ny: int, q: np.ndarray, eta: np.ndarray) -> None:
+    """Strips j0 .. j0 + m - 1 of ny: q[k] = (h_j / a)^2 = (1 - u_j)(1 + u_j) and
+    eta[k] = h_j / a [-], u_j = y_j / b = (2j + 1)/ny - 1 (vectorised over the strips)."""
+    for k in range(m):
+        u = (2 * (j0 + k) + 1) / ny - 1.0
+        qk = max(0.0, (1.0 - u) * (1.0 + u))
+        q[k] = qk
+        eta[k] = math.sqrt(qk)
+
+
+@njit(cache=True, inline="always")
+def _pressure_scale_nb(
+    a: float,
+    normal_load: float,
+    nx: int,
+    ny: int,
+    dy: float,
+    elliptic: bool,
+    q: np.ndarray,
+    eta: np.ndarray,
 ) -> float:
-    """p_s [Pa] such that the sum over the grid of p_s shape(x, y) dx dy = N (module docstring).
+    """p_s [Pa] such that the sum over the grid of p_s shape(x, y) dx dy = N (module docstring);
+    leaves the first block's strip shape (``_strip_shape``) in q and eta.
 
     With x = h_j t_i, t_i = 1 - (2i + 1)/nx, both shapes separate into a strip factor and a
     column factor, so the grid sum is a product of one sum over the strips and one over the
     columns: elliptic, sum_j (2 h_j^2 / (a nx)) sum_i sqrt(1 - t_i^2); parabolic,
     sum_j 4 h_j^3 / (3 a^2) (1 + 1/(2 nx^2)) (the midpoint rule on h^2 - x^2, nx panels)."""
-    dy = 2.0 * b / ny
     s = 0.0
-    for j in range(ny):
-        y = -b + (j + 0.5) * dy
-        q = max(0.0, 1.0 - (y / b) ** 2)  # (h_j / a)^2
-        s += q if elliptic else q * math.sqrt(q)
+    for j0 in range(ny - ((ny - 1) % SCRATCH) - 1, -1, -SCRATCH):  # the first block last
+        m = min(SCRATCH, ny - j0)
+        _strip_shape(j0, m, ny, q, eta)
+        for k in range(m):
+            s += q[k] if elliptic else q[k] * eta[k]
     if elliptic:
         w = 0.0
         for i in range(nx):
@@ -280,105 +301,137 @@ def strip_march_nb(
 
     Layout: the strips are independent, so they are marched side by side in blocks of
     ``SCRATCH`` (the march along x outside, the strips of the block inside, their state in
-    stack vectors), which numba's loop vectoriser turns into SIMD over the strips; the slip
-    scaling is a select in each lane (no branch, no sqrt in the adhesion test). Per patch: the
-    flexibilities and p_s; per strip: y_j, h_j, the element length, the x-slope and the bound's
-    strip factor; per column: the bound's column factor ((1 - t^2) or sqrt(1 - t^2),
-    t = x / h_j), so the bound of an element is one product. The sums per strip and over the
-    strips are in the order of the scalar march (strip by strip, element by element); a
-    strip's moment is its sum of x p_y less y_j times its sum of p_x.
+    stack vectors, the block padded with inert lanes to a multiple of ``LANE_GROUP``), which
+    numba's loop vectoriser turns into SIMD over the strips. With x = h_j t (t = x / h_j the
+    same in every strip of a column), the adhesion trial of an element is two products per
+    component: p_x - (incx_j) dt, p_y - (ay_j + by_j t_mid) dt, with incx_j = (vx/L1 -
+    phi y_j/L3) h_j, ay_j = vy h_j / L2, by_j = phi h_j^2 / L3, dt and t_mid the column's step
+    and midpoint in t; the bound is the strip factor times the column factor ((1 - t^2) or
+    sqrt(1 - t^2)). Each column first runs the trial in every lane and counts the lanes whose
+    |p|^2 exceeds the bound squared (no sqrt, no division); only a column where some lane
+    slips runs the second pass that scales those lanes back onto the bound (a select per
+    lane: bound / sqrt(|p|^2)). In the simulation most columns adhere in every strip, so most
+    of the patch costs no sqrt and no division. Per patch: the flexibilities, the strip shape
+    (1 - u_j^2 and its sqrt, vectorised) and p_s from it; a strip's moment is h_j times its sum
+    of t p_y less y_j times its sum of p_x; the adhesion fraction is one less the slipping
+    elements' area over the grid's. The element outputs are written with the twin's formulas
+    for the positions (``strip_geometry``).
     """
     store = x_out.shape[0] == ny and x_out.shape[1] == nx
     loaded = normal_load > 0.0
     if not (loaded or store):
         return 0.0, 0.0, 0.0, 0.0
-    ps = _pressure_scale(a, b, normal_load, nx, ny, elliptic) if loaded else 0.0
     l1, l2, l3 = _flex(a, b, shear_modulus, c11, c22, c23, vx, vy, spin, weighted)
     dy = 2.0 * b / ny
-    inv_a2 = 1.0 / (a * a)
-    kx = vx / l1
+    inv_nx = 1.0 / nx
     ky = vy / l2
     ks = spin / l3
+    q = stack_vector()  # (h_j / a)^2 = 1 - u_j^2, u_j = y_j / b
+    eta = stack_vector()  # h_j / a
+    if loaded:
+        ps = _pressure_scale_nb(a, normal_load, nx, ny, dy, elliptic, q, eta)
+    else:
+        ps = 0.0
+        _strip_shape(0, min(SCRATCH, ny), ny, q, eta)
     mu_ps = mu * ps
-    ys = stack_vector()  # strip centre y_j [m]
     hs = stack_vector()  # half-length h_j [m]
-    dxs = stack_vector()  # element length [m]
-    slope = stack_vector()  # dp_x/dx = (vx - phi y_j) / L [Pa/m]
+    incx = stack_vector()  # p_x's adhesion increment over a unit step of t = x / h_j [Pa]
+    ay = stack_vector()  # p_y's: ay + by t_mid [Pa]
+    by = stack_vector()
     strip_bound = stack_vector()  # the bound's strip factor [Pa]
     px = stack_vector()  # the march's traction at the current element [Pa]
     py = stack_vector()
-    xs = stack_vector()  # the current element's centre x [m]
-    adh = stack_vector()  # 1 where the current element adheres
-    sx = stack_vector()  # per-strip sums of px, py, x py (Mz's, less y_j times px's), adhesion
+    slipped = stack_vector()  # 1 where the current element slips
+    sx = stack_vector()  # per-strip sums of p_x, p_y, t p_y (Mz's, times h_j), slip count
     sy = stack_vector()
-    sm = stack_vector()
-    na = stack_vector()
+    st = stack_vector()
+    ns = stack_vector()
     fx = 0.0
     fy = 0.0
     mz = 0.0
     area = 0.0
-    area_adh = 0.0
+    area_slip = 0.0
     for j0 in range(0, ny, SCRATCH):
         m = min(SCRATCH, ny - j0)
-        for k in range(m):
-            y, h, dx = strip_geometry(a, b, dy, j0 + k, nx)
-            ys[k] = y
+        if j0 > 0:  # the first block's shape is in q, eta already
+            _strip_shape(j0, m, ny, q, eta)
+        lanes = min(SCRATCH, (m + LANE_GROUP - 1) // LANE_GROUP * LANE_GROUP)
+        for k in range(lanes):  # lanes past m are inert (no traction, no bound, no slip)
+            live = k < m
+            h = a * eta[k] if live else 0.0
+            y = b * ((2 * (j0 + k) + 1) / ny - 1.0)
             hs[k] = h
-            dxs[k] = dx
-            slope[k] = kx - ks * y
-            strip_bound[k] = mu_ps * (h / a) if elliptic else mu_ps * (h * h * inv_a2)
+            incx[k] = (vx / l1 - ks * y) * h
+            ay[k] = ky * h
+            by[k] = ks * h * h
+            strip_bound[k] = mu_ps * (eta[k] if elliptic else q[k]) if live else 0.0
             px[k] = 0.0
             py[k] = 0.0
-            xs[k] = h  # the leading edge: the march starts there
             sx[k] = 0.0
             sy[k] = 0.0
-            sm[k] = 0.0
-            na[k] = 0.0
+            st[k] = 0.0
+            ns[k] = 0.0
+        t_prev = 1.0  # the leading edge: the march starts there
         for i in range(nx):
-            t = 1.0 - (2 * i + 1) / nx  # x / h_j at the element centres of column i
+            t = 1.0 - (2 * i + 1) * inv_nx  # x / h_j at the element centres of column i
+            dt = t_prev - t
+            mid = 0.5 * (t_prev + t)
+            t_prev = t
             column = (1.0 - t) * (1.0 + t)
             if elliptic:
                 column = math.sqrt(max(0.0, column))
-            off = i + 0.5
-            for k in range(m):  # vectorised over the strips
-                x = hs[k] - off * dxs[k]
-                xprev = xs[k]
-                step = xprev - x
-                qx = px[k] - slope[k] * step
-                qy = py[k] - (ky + ks * 0.5 * (xprev + x)) * step
-                bound = strip_bound[k] * column
-                t2 = qx * qx + qy * qy
-                adhesive = t2 <= bound * bound
-                sc = 1.0 if adhesive else bound / math.sqrt(t2)
-                qx *= sc
-                qy *= sc
+            slips = 0
+            for k in range(lanes):  # the adhesion trial, vectorised over the strips
+                qx = px[k] - incx[k] * dt
+                qy = py[k] - (ay[k] + by[k] * mid) * dt
                 px[k] = qx
                 py[k] = qy
-                xs[k] = x
-                adh[k] = 1.0 if adhesive else 0.0
-                sx[k] += qx
-                sy[k] += qy
-                sm[k] += x * qy
-                na[k] += adh[k]
+                bound = strip_bound[k] * column
+                slips += 1 if qx * qx + qy * qy > bound * bound else 0
+            if slips:  # some strip slips in this column: scale those back onto the bound
+                for k in range(lanes):
+                    qx = px[k]
+                    qy = py[k]
+                    bound = strip_bound[k] * column
+                    t2 = qx * qx + qy * qy
+                    adhesive = t2 <= bound * bound
+                    sc = 1.0 if adhesive else bound / math.sqrt(t2)
+                    qx *= sc
+                    qy *= sc
+                    px[k] = qx
+                    py[k] = qy
+                    sx[k] += qx
+                    sy[k] += qy
+                    st[k] += t * qy
+                    slip = 0.0 if adhesive else 1.0
+                    slipped[k] = slip
+                    ns[k] += slip
+            else:
+                for k in range(lanes):
+                    sx[k] += px[k]
+                    sy[k] += py[k]
+                    st[k] += t * py[k]
             if store:
                 for k in range(m):
                     j = j0 + k
-                    x_out[j, i] = xs[k]
-                    y_out[j, i] = ys[k]
+                    y, h, dx = strip_geometry(a, b, dy, j, nx)  # the twin's positions
+                    x = h - (i + 0.5) * dx
+                    x_out[j, i] = x
+                    y_out[j, i] = y
                     px_out[j, i] = px[k]
                     py_out[j, i] = py[k]
-                    pn_out[j, i] = _pressure(ps, hs[k], xs[k], a, inv_a2, elliptic)
-                    adh_out[j, i] = adh[k]
+                    pn_out[j, i] = _pressure(ps, h, x, a, 1.0 / (a * a), elliptic)
+                    adh_out[j, i] = 1.0 - slipped[k] if slips else 1.0
         for k in range(m):
-            da = dxs[k] * dy
-            area += 2.0 * hs[k] * dy
+            da = hs[k] * (2.0 * inv_nx) * dy
+            area += nx * da
             fx += sx[k] * da
             fy += sy[k] * da
-            mz += (sm[k] - ys[k] * sx[k]) * da
-            area_adh += na[k] * da
+            mz += (hs[k] * st[k] - b * ((2 * (j0 + k) + 1) / ny - 1.0) * sx[k]) * da
+            area_slip += ns[k] * da
     if not loaded:
         return 0.0, 0.0, 0.0, 0.0
-    return fx, fy, mz, area_adh / area
+    return fx, fy, mz, (area - area_slip) / area
 
 
 def flexibilities(
