@@ -141,8 +141,9 @@ def _pressure(scale: float, h: float, x: float, a: float, inv_a2: float, ellipti
 def _strip_shape(j0: int, m: int, ny: int, q: np.ndarray, eta: np.ndarray) -> None:
     """Strips j0 .. j0 + m - 1 of ny: q[k] = (h_j / a)^2 = (1 - u_j)(1 + u_j) and
     eta[k] = h_j / a [-], u_j = y_j / b = (2j + 1)/ny - 1 (vectorised over the strips)."""
+    inv_ny = 1.0 / ny
     for k in range(m):
-        u = (2 * (j0 + k) + 1) / ny - 1.0
+        u = (2 * (j0 + k) + 1) * inv_ny - 1.0
         qk = max(0.0, (1.0 - u) * (1.0 + u))
         q[k] = qk
         eta[k] = math.sqrt(qk)
@@ -311,11 +312,14 @@ def strip_march_nb(
     |p|^2 exceeds the bound squared (no sqrt, no division); only a column where some lane
     slips runs the second pass that scales those lanes back onto the bound (a select per
     lane: bound / sqrt(|p|^2)). In the simulation most columns adhere in every strip, so most
-    of the patch costs no sqrt and no division. Per patch: the flexibilities, the strip shape
-    (1 - u_j^2 and its sqrt, vectorised) and p_s from it; a strip's moment is h_j times its sum
-    of t p_y less y_j times its sum of p_x; the adhesion fraction is one less the slipping
-    elements' area over the grid's. The element outputs are written with the twin's formulas
-    for the positions (``strip_geometry``).
+    of the patch costs no sqrt and no division. After a column where every lane adhered, the
+    next one adds its trial to the strip sums in the same pass (one pass per adhering column);
+    if some lane then slips, the scaling pass adds (scale - 1) times the trial, so only the
+    first slipping column after adhesion has that (rounding-level) cancellation. Per patch:
+    the flexibilities, the strip shape (1 - u_j^2 and its sqrt, vectorised) and p_s from it;
+    a strip's moment is h_j times its sum of t p_y less y_j times its sum of p_x; the
+    adhesion fraction is one less the slipping elements' area over the grid's. The element
+    outputs are written with the twin's formulas for the positions (``strip_geometry``).
     """
     store = x_out.shape[0] == ny and x_out.shape[1] == nx
     loaded = normal_load > 0.0
@@ -324,6 +328,7 @@ def strip_march_nb(
     l1, l2, l3 = _flex(a, b, shear_modulus, c11, c22, c23, vx, vy, spin, weighted)
     dy = 2.0 * b / ny
     inv_nx = 1.0 / nx
+    inv_ny = 1.0 / ny
     ky = vy / l2
     ks = spin / l3
     q = stack_vector()  # (h_j / a)^2 = 1 - u_j^2, u_j = y_j / b
@@ -334,6 +339,7 @@ def strip_march_nb(
         ps = 0.0
         _strip_shape(0, min(SCRATCH, ny), ny, q, eta)
     mu_ps = mu * ps
+    ys = stack_vector()  # strip centre y_j [m]
     hs = stack_vector()  # half-length h_j [m]
     incx = stack_vector()  # p_x's adhesion increment over a unit step of t = x / h_j [Pa]
     ay = stack_vector()  # p_y's: ay + by t_mid [Pa]
@@ -359,7 +365,8 @@ def strip_march_nb(
         for k in range(lanes):  # lanes past m are inert (no traction, no bound, no slip)
             live = k < m
             h = a * eta[k] if live else 0.0
-            y = b * ((2 * (j0 + k) + 1) / ny - 1.0)
+            y = b * ((2 * (j0 + k) + 1) * inv_ny - 1.0)
+            ys[k] = y
             hs[k] = h
             incx[k] = (vx / l1 - ks * y) * h
             ay[k] = ky * h
@@ -372,6 +379,7 @@ def strip_march_nb(
             st[k] = 0.0
             ns[k] = 0.0
         t_prev = 1.0  # the leading edge: the march starts there
+        fused = False
         for i in range(nx):
             t = 1.0 - (2 * i + 1) * inv_nx  # x / h_j at the element centres of column i
             dt = t_prev - t
@@ -381,14 +389,28 @@ def strip_march_nb(
             if elliptic:
                 column = math.sqrt(max(0.0, column))
             slips = 0
-            for k in range(lanes):  # the adhesion trial, vectorised over the strips
-                qx = px[k] - incx[k] * dt
-                qy = py[k] - (ay[k] + by[k] * mid) * dt
-                px[k] = qx
-                py[k] = qy
-                bound = strip_bound[k] * column
-                slips += 1 if qx * qx + qy * qy > bound * bound else 0
+            if fused:  # the trial and the sums in one pass (the previous column adhered)
+                for k in range(lanes):
+                    qx = px[k] - incx[k] * dt
+                    qy = py[k] - (ay[k] + by[k] * mid) * dt
+                    px[k] = qx
+                    py[k] = qy
+                    sx[k] += qx
+                    sy[k] += qy
+                    st[k] += t * qy
+                    bound = strip_bound[k] * column
+                    slips += 1 if qx * qx + qy * qy > bound * bound else 0
+            else:
+                for k in range(lanes):  # the adhesion trial, vectorised over the strips
+                    qx = px[k] - incx[k] * dt
+                    qy = py[k] - (ay[k] + by[k] * mid) * dt
+                    px[k] = qx
+                    py[k] = qy
+                    bound = strip_bound[k] * column
+                    slips += 1 if qx * qx + qy * qy > bound * bound else 0
             if slips:  # some strip slips in this column: scale those back onto the bound
+                # (the sums of a fused pass took the trial: they get the cut, sc - 1 times it)
+                took = 1.0 if fused else 0.0
                 for k in range(lanes):
                     qx = px[k]
                     qy = py[k]
@@ -396,21 +418,21 @@ def strip_march_nb(
                     t2 = qx * qx + qy * qy
                     adhesive = t2 <= bound * bound
                     sc = 1.0 if adhesive else bound / math.sqrt(t2)
-                    qx *= sc
-                    qy *= sc
-                    px[k] = qx
-                    py[k] = qy
-                    sx[k] += qx
-                    sy[k] += qy
-                    st[k] += t * qy
+                    add = sc - took
+                    px[k] = qx * sc
+                    py[k] = qy * sc
+                    sx[k] += add * qx
+                    sy[k] += add * qy
+                    st[k] += add * (t * qy)
                     slip = 0.0 if adhesive else 1.0
                     slipped[k] = slip
                     ns[k] += slip
-            else:
+            elif not fused:
                 for k in range(lanes):
                     sx[k] += px[k]
                     sy[k] += py[k]
                     st[k] += t * py[k]
+            fused = slips == 0
             if store:
                 for k in range(m):
                     j = j0 + k
@@ -427,7 +449,7 @@ def strip_march_nb(
             area += nx * da
             fx += sx[k] * da
             fy += sy[k] * da
-            mz += (hs[k] * st[k] - b * ((2 * (j0 + k) + 1) / ny - 1.0) * sx[k]) * da
+            mz += (hs[k] * st[k] - ys[k] * sx[k]) * da
             area_slip += ns[k] * da
     if not loaded:
         return 0.0, 0.0, 0.0, 0.0
