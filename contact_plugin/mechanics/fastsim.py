@@ -308,14 +308,14 @@ def strip_march_nb(
     component: p_x - (incx_j) dt, p_y - (ay_j + by_j t_mid) dt, with incx_j = (vx/L1 -
     phi y_j/L3) h_j, ay_j = vy h_j / L2, by_j = phi h_j^2 / L3, dt and t_mid the column's step
     and midpoint in t; the bound is the strip factor times the column factor ((1 - t^2) or
-    sqrt(1 - t^2)). Each column first runs the trial in every lane and counts the lanes whose
-    |p|^2 exceeds the bound squared (no sqrt, no division); only a column where some lane
-    slips runs the second pass that scales those lanes back onto the bound (a select per
-    lane: bound / sqrt(|p|^2)). In the simulation most columns adhere in every strip, so most
-    of the patch costs no sqrt and no division. After a column where every lane adhered, the
-    next one adds its trial to the strip sums in the same pass (one pass per adhering column);
-    if some lane then slips, the scaling pass adds (scale - 1) times the trial, so only the
-    first slipping column after adhesion has that (rounding-level) cancellation. Per patch:
+    sqrt(1 - t^2)). A column after one where every lane adhered runs the trial in every
+    lane, adds it to the strip sums and counts the lanes whose |p|^2 exceeds the bound squared
+    (no sqrt, no division); only if one does, a second pass scales those lanes back onto the
+    bound (bound / sqrt(|p|^2), a select per lane) and adds (scale - 1) times the trial to
+    the sums. A column after one where some lane slipped (and the leading column) runs trial,
+    scaling and sums in one pass. In the simulation most columns adhere in every strip, so
+    most of the patch costs no sqrt and no division; the cut's cancellation happens only in
+    the first slipping column after adhesion, where the trial is near the bound. Per patch:
     the flexibilities, the strip shape (1 - u_j^2 and its sqrt, vectorised) and p_s from it;
     a strip's moment is h_j times its sum of t p_y less y_j times its sum of p_x; the
     adhesion fraction is one less the slipping elements' area over the grid's. The element
@@ -379,7 +379,7 @@ def strip_march_nb(
             st[k] = 0.0
             ns[k] = 0.0
         t_prev = 1.0  # the leading edge: the march starts there
-        fused = False
+        fused = False  # the leading column in one pass (no cut of a large first trial)
         for i in range(nx):
             t = 1.0 - (2 * i + 1) * inv_nx  # x / h_j at the element centres of column i
             dt = t_prev - t
@@ -389,7 +389,7 @@ def strip_march_nb(
             if elliptic:
                 column = math.sqrt(max(0.0, column))
             slips = 0
-            if fused:  # the trial and the sums in one pass (the previous column adhered)
+            if fused:  # the previous column adhered: the trial and the sums in one pass
                 for k in range(lanes):
                     qx = px[k] - incx[k] * dt
                     qy = py[k] - (ay[k] + by[k] * mid) * dt
@@ -400,38 +400,42 @@ def strip_march_nb(
                     st[k] += t * qy
                     bound = strip_bound[k] * column
                     slips += 1 if qx * qx + qy * qy > bound * bound else 0
-            else:
-                for k in range(lanes):  # the adhesion trial, vectorised over the strips
+                if slips:  # some lane slips after all: onto the bound, the sums get the cut
+                    for k in range(lanes):
+                        qx = px[k]
+                        qy = py[k]
+                        bound = strip_bound[k] * column
+                        t2 = qx * qx + qy * qy
+                        adhesive = t2 <= bound * bound
+                        sc = 1.0 if adhesive else bound / math.sqrt(t2)
+                        cut = sc - 1.0
+                        px[k] = qx * sc
+                        py[k] = qy * sc
+                        sx[k] += cut * qx
+                        sy[k] += cut * qy
+                        st[k] += cut * (t * qy)
+                        slip = 0.0 if adhesive else 1.0
+                        slipped[k] = slip
+                        ns[k] += slip
+            else:  # the previous column slipped somewhere: trial and scaling in one pass
+                for k in range(lanes):
                     qx = px[k] - incx[k] * dt
                     qy = py[k] - (ay[k] + by[k] * mid) * dt
-                    px[k] = qx
-                    py[k] = qy
-                    bound = strip_bound[k] * column
-                    slips += 1 if qx * qx + qy * qy > bound * bound else 0
-            if slips:  # some strip slips in this column: scale those back onto the bound
-                # (the sums of a fused pass took the trial: they get the cut, sc - 1 times it)
-                took = 1.0 if fused else 0.0
-                for k in range(lanes):
-                    qx = px[k]
-                    qy = py[k]
                     bound = strip_bound[k] * column
                     t2 = qx * qx + qy * qy
                     adhesive = t2 <= bound * bound
                     sc = 1.0 if adhesive else bound / math.sqrt(t2)
-                    add = sc - took
-                    px[k] = qx * sc
-                    py[k] = qy * sc
-                    sx[k] += add * qx
-                    sy[k] += add * qy
-                    st[k] += add * (t * qy)
+                    qx *= sc
+                    qy *= sc
+                    px[k] = qx
+                    py[k] = qy
+                    sx[k] += qx
+                    sy[k] += qy
+                    st[k] += t * qy
                     slip = 0.0 if adhesive else 1.0
                     slipped[k] = slip
                     ns[k] += slip
-            elif not fused:
-                for k in range(lanes):
-                    sx[k] += px[k]
-                    sy[k] += py[k]
-                    st[k] += t * py[k]
+                    slips += 0 if adhesive else 1
             fused = slips == 0
             if store:
                 for k in range(m):
