@@ -45,6 +45,7 @@ import numpy as np
 
 from contact_plugin.component.views import _view5
 from contact_plugin.kernel_cache import njit
+from contact_plugin.mechanics.lanes import contract_4x4x4
 from contact_plugin.mechanics.table_law import (
     RAY_INNER,
     CreepTable,
@@ -91,7 +92,6 @@ TABLE_LAYOUT = 3.0  # the layout of this module's docstring
 # a/b within this (relative) of the header's AT_AB reads the table interpolated at it; a pair
 # whose patch shape is fixed computes a/b = A1 N^(1/3) / (B1 N^(1/3)) within a few ulp of it
 AT_AB_MATCH = 1e-13
-_U = tuple(np.uint64(i) for i in range(16))  # unsigned offsets within a 4 x 4 block
 SEARCH_CELLS_MAX = 1024  # cells of an axis's interval index (module docstring)
 
 
@@ -235,8 +235,9 @@ def _stencil_at(law, nodes, n, search, v):
 @njit(cache=True, inline="always")
 def _forces_at_ab(law, xi, eta, phi):
     """``table_law.table_forces_nb`` on the packed table at the pair's a/b: the symmetries,
-    the three stencils, the 4 x 4 x 4 nodes by direct indexing (each innermost 4 x 4, phi'
-    nodes x outputs, is 16 contiguous numbers), the Coulomb bound; zeros off the table."""
+    the three stencils, the 4 x 4 x 4 nodes contracted axis by axis with the four outputs in
+    the four lanes of a vector (``lanes.contract_4x4x4``, also ``table_law._block``'s), the
+    Coulomb bound; zeros off the table."""
     xi, eta, phi, s_all, s_x = _fold_symmetries(xi, eta, phi)
     nxi, ne, nphi = int(law[TableSlot.N_XI]), int(law[TableSlot.N_ETA]), int(law[TableSlot.N_PHI])
     o_xi = TABLE_HEADER + int(law[TableSlot.N_AB])
@@ -249,20 +250,9 @@ def _forces_at_ab(law, xi, eta, phi):
         return 0.0, 0.0, 0.0, 0.0
     row = nphi * 4
     base = int(law[TableSlot.AT]) + ((i1 * ne + i2) * nphi + i3) * 4
-    o0 = o1 = o2 = o3 = 0.0
-    for j in range(4):
-        wj = b0 if j == 0 else b1 if j == 1 else b2 if j == 2 else b3
-        for k in range(4):
-            w = wj * (c0 if k == 0 else c1 if k == 1 else c2 if k == 2 else c3)
-            r = np.uint64(base + (j * ne + k) * row)  # unsigned: no negative-index fix-up
-            o0 += w * (d0 * law[r] + d1 * law[r + _U[4]] + d2 * law[r + _U[8]]
-                       + d3 * law[r + _U[12]])  # fmt: skip
-            o1 += w * (d0 * law[r + _U[1]] + d1 * law[r + _U[5]] + d2 * law[r + _U[9]]
-                       + d3 * law[r + _U[13]])  # fmt: skip
-            o2 += w * (d0 * law[r + _U[2]] + d1 * law[r + _U[6]] + d2 * law[r + _U[10]]
-                       + d3 * law[r + _U[14]])  # fmt: skip
-            o3 += w * (d0 * law[r + _U[3]] + d1 * law[r + _U[7]] + d2 * law[r + _U[11]]
-                       + d3 * law[r + _U[15]])  # fmt: skip
+    o0, o1, o2, o3 = contract_4x4x4(
+        law, base, ne * row, row, (b0, b1, b2, b3), (c0, c1, c2, c3), (d0, d1, d2, d3)
+    )
     o0, o1 = _coulomb_bound(o0, o1)
     return s_all * s_x * o0, s_all * o1, s_all * o2, o3
 

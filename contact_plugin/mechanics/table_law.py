@@ -16,7 +16,8 @@ Coulomb bound by up to 0.4 % of mu N on the first shipped table). Interpolation 
 Lagrange in each of the four coordinates (the 4 nodes around the point, shifted inwards at the
 ends; fewer when an axis has fewer nodes), a tensor product over 4^4 nodes
 (``table_forces_nb``, compiled; ``table_forces_ref``, its numpy twin), contracted as four
-4 x 4 x 4 blocks whose innermost 4 x 4 (phi' nodes x outputs) is contiguous. Where a contact's
+4 x 4 x 4 blocks, each axis by axis (phi', eta', xi') with the four outputs of a node (four
+contiguous numbers) in the four lanes of one vector (``lanes.contract_4x4x4``). Where a contact's
 a/b cannot change (a = A1 N^(1/3), b = B1 N^(1/3): a/b = A1/B1 for the whole run) the a/b
 axis is contracted once, with the same weights (``table_at``), and each lookup reads 64
 nodes (``table_law_at_nb``); the same numbers within a few 1e-15 of mu N. Multilinear
@@ -69,6 +70,7 @@ from contact_plugin.mechanics.creep import CreepForces, validated_inputs
 from contact_plugin.mechanics.exact.grid import strip_grid
 from contact_plugin.mechanics.fastsim import fastsim_forces_nb, fastsim_ref
 from contact_plugin.mechanics.kalker import kalker_coefficients, kalker_coefficients_nb
+from contact_plugin.mechanics.lanes import contract_4x4x4
 
 __all__ = [
     "CreepTable",
@@ -183,25 +185,15 @@ def _stencil(nodes: np.ndarray, v: float) -> tuple[int, int, float, float, float
 @njit(cache=True, inline="always")
 def _block(v, i1, i2, i3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3):
     """sum_{j,k,l} b_j c_k d_l v[i1 + j, i2 + k, i3 + l, :] over the 4 x 4 x 4 nodes from
-    (i1, i2, i3) of a (n_xi, n_eta, n_phi, 4) C-ordered array: the four outputs. The
-    innermost 4 x 4 block (phi' nodes x outputs) is 16 contiguous numbers, contracted with
-    the phi' weights first; the loops have fixed trip counts, so they unroll and the four
-    outputs go through the vector units together."""
-    o0 = o1 = o2 = o3 = 0.0
-    for j in range(4):
-        wj = b0 if j == 0 else b1 if j == 1 else b2 if j == 2 else b3
-        for k in range(4):
-            w = wj * (c0 if k == 0 else c1 if k == 1 else c2 if k == 2 else c3)
-            p, q = i1 + j, i2 + k
-            o0 += w * (d0 * v[p, q, i3, 0] + d1 * v[p, q, i3 + 1, 0] + d2 * v[p, q, i3 + 2, 0]
-                       + d3 * v[p, q, i3 + 3, 0])  # fmt: skip
-            o1 += w * (d0 * v[p, q, i3, 1] + d1 * v[p, q, i3 + 1, 1] + d2 * v[p, q, i3 + 2, 1]
-                       + d3 * v[p, q, i3 + 3, 1])  # fmt: skip
-            o2 += w * (d0 * v[p, q, i3, 2] + d1 * v[p, q, i3 + 1, 2] + d2 * v[p, q, i3 + 2, 2]
-                       + d3 * v[p, q, i3 + 3, 2])  # fmt: skip
-            o3 += w * (d0 * v[p, q, i3, 3] + d1 * v[p, q, i3 + 1, 3] + d2 * v[p, q, i3 + 2, 3]
-                       + d3 * v[p, q, i3 + 3, 3])  # fmt: skip
-    return o0, o1, o2, o3
+    (i1, i2, i3) of a (n_xi, n_eta, n_phi, 4) C-ordered array: the four outputs, contracted
+    axis by axis (phi', then eta', then xi') with the four outputs in the four lanes of one
+    vector (``lanes.contract_4x4x4``, which the packed fast path at the pair's a/b calls
+    too: the same sums in the same order)."""
+    ne, nphi = v.shape[1], v.shape[2]
+    return contract_4x4x4(
+        v, ((i1 * ne + i2) * nphi + i3) * 4, ne * nphi * 4, nphi * 4, (b0, b1, b2, b3),
+        (c0, c1, c2, c3), (d0, d1, d2, d3),
+    )  # fmt: skip
 
 
 @njit(cache=True, inline="always")
