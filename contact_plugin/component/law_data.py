@@ -206,14 +206,19 @@ def table_creep_nb(law, a, b, normal_load, mu, shear_modulus, poisson_ratio, vx,
 def _stencil_at(law, nodes, n, search, v):
     """``table_law._stencil`` on the packed array: (start, w0, w1, w2, w3) of the four nodes
     law[nodes + start ...] around v (start = -1 off the axis) from the axis's search data at
-    ``search`` (``_search_data``): the interval from the cell index, then at most a step or two
-    to the exact one (searchsorted's), and the stored Lagrange denominators."""
+    ``search`` (``_search_data``): the interval from the cell index and one comparison (the
+    loops after it step only where round-off put v in the cell beside its own, to keep
+    searchsorted's interval exactly), and the stored Lagrange denominators."""
     x_lo = law[nodes]
     if not (x_lo <= v <= law[nodes + n - 1]):
         return -1, 0.0, 0.0, 0.0, 0.0
     m = int(law[search])
     cell = min(int((v - x_lo) * law[search + 1]), m - 1)
-    i = int(law[search + 2 + cell])  # the last node below v (-1: none), to within a step
+    i = int(law[search + 2 + cell])  # the last node below the cell's lower end (-1: none)
+    # a cell is at most a quarter of the closest nodes' spacing (below SEARCH_CELLS_MAX cells):
+    # one node at most between its lower end and v (a select, not a branch); the loops mend
+    # round-off and wider cells
+    i += 1 if law[nodes + i + 1] < v else 0
     while i >= 0 and law[nodes + i] >= v:
         i -= 1
     while i + 1 < n and law[nodes + i + 1] < v:
