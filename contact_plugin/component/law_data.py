@@ -57,6 +57,10 @@ from contact_plugin.mechanics.table_law import (
     table_law_ref,
 )
 
+# table_law_at_nb called, not inlined: the four-dimensional path (a/b away from AT_AB) is
+# compiled once, not again in the caller's IR (a call costs a few ns of its ~750)
+_table_law_call = njit(cache=True)(table_law_at_nb.py_func)
+
 __all__ = [
     "AT_AB_MATCH",
     "TABLE_HEADER",
@@ -196,7 +200,7 @@ def table_creep_nb(law, a, b, normal_load, mu, shear_modulus, poisson_ratio, vx,
     if at_ab > 0.0:
         o += nxi * ne * nphi * 4
     values = _view5(law, o, na, nxi, ne, nphi, 4)  # no reshape per call (component.views)
-    return table_law_at_nb(
+    return _table_law_call(
         ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, at, a, b, normal_load, mu,
         shear_modulus, poisson_ratio, vx, vy, spin, nx, ny,
     )  # fmt: skip
@@ -232,7 +236,7 @@ def _stencil_at(law, nodes, n, search, v):
     )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)  # called (three sites), no reference counts
 def _forces_at_ab(law, xi, eta, phi):
     """``table_law.table_forces_nb`` on the packed table at the pair's a/b: the symmetries,
     the three stencils, the 4 x 4 x 4 nodes by direct indexing (each innermost 4 x 4, phi'

@@ -187,6 +187,12 @@ def _apply_with_reaction_nb(
         )  # fmt: skip
 
 
+# the cold branches' copies (a profile pair's points, the flange spring) called, not inlined:
+# each inlined copy is typed and lowered again in pairs_passive_nb
+_apply_ft_call = njit(cache=True, _nrt=False)(apply_ft_nb.py_func)
+_apply_with_reaction_call = njit(cache=True, _nrt=False)(_apply_with_reaction_nb.py_func)
+
+
 @njit(cache=True)
 def _apply_moved_nb(
     row,
@@ -356,7 +362,7 @@ def pairs_passive_nb(
                     point[i] = region[r0 + ContactOut.PX + i] + slots[PairSlot.ORIGIN + i]
                     force[i] = region[r0 + ContactOut.FX + i]
                     torque[i] = region[r0 + ContactOut.MX + i]
-                _apply_with_reaction_nb(
+                _apply_with_reaction_call(
                     force, torque, point, b, support, cdof, subtree_com, body_parentid,
                     body_rootid, body_dofnum, body_dofadr, dof_parentid, qfrc,
                 )  # fmt: skip
@@ -398,7 +404,7 @@ def pairs_passive_nb(
                 torque[0] = torque[1] = torque[2] = 0.0
                 for i in range(3):
                     point[i] = xpos[b, i]
-                apply_ft_nb(
+                _apply_ft_call(
                     force, torque, point, b, cdof, subtree_com, body_parentid, body_rootid,
                     body_dofnum, body_dofadr, dof_parentid, qfrc,
                 )  # fmt: skip

@@ -204,7 +204,7 @@ def _block(v, i1, i2, i3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3):
     return o0, o1, o2, o3
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)  # no reference counts on its array arguments
 def _general(values, i0, i1, i2, i3, k0, k1, k2, k3, w0, w1, w2, w3):
     """The tensor-product sum over k0 x k1 x k2 x k3 nodes from (i0, i1, i2, i3) with the
     weight tuples w0..w3 (an axis of fewer than four nodes: ``_block`` needs four)."""
@@ -238,7 +238,7 @@ def _fold_symmetries(xi: float, eta: float, phi: float) -> tuple[float, float, f
     return xi, eta, phi, s_all, s_x
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)  # no reference counts on its array arguments
 def _interpolate(ab_nodes, xi_nodes, eta_nodes, phi_nodes, values, at_ab, a_over_b, xi, eta, phi):
     """``table_forces_nb`` on the table (``values``, 5-D) or, when ``at_ab`` is not empty,
     on ``at_ab`` (n_xi, n_eta, n_phi, 4): the table already interpolated in a/b at this
