@@ -28,6 +28,7 @@ import ast
 import hashlib
 import os
 import sys
+import time
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
@@ -37,6 +38,11 @@ import numba
 from numba.core import sigutils
 from numba.core.caching import FunctionCache
 from numba.core.ccallback import CFunc
+
+try:
+    import fcntl
+except ImportError:  # Windows: no lock, each process compiles what it misses
+    fcntl = None  # type: ignore[assignment]
 
 PACKAGE = Path(__file__).resolve().parent
 
@@ -145,19 +151,71 @@ def _tell_compiling() -> None:
             print(COMPILING_NOTICE, file=sys.stderr, flush=True)
 
 
+LOCK_TIMEOUT = 900.0  # [s] the longest wait for another process's compilation of a kernel
+_held: dict[str, int] = {}  # lock file -> its descriptor, while this process compiles
+
+
+def _acquire(path: str) -> bool:
+    """Hold the lock file ``path`` (``flock``), waiting up to ``LOCK_TIMEOUT`` for another
+    process that holds it; False (nothing held) where locking is not possible or timed out."""
+    if fcntl is None or path in _held:
+        return False
+    try:
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError:
+        return False
+    deadline = time.monotonic() + LOCK_TIMEOUT
+    while True:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            _held[path] = fd
+            return True
+        except OSError:
+            if time.monotonic() > deadline:
+                os.close(fd)
+                return False
+            time.sleep(0.1)
+
+
+def _release(path: str) -> None:
+    fd = _held.pop(path, None)
+    if fd is not None:
+        os.close(fd)  # closing the descriptor releases the flock
+
+
 class CodeKeyedCache(FunctionCache):
     """numba's function cache, its index key extended by ``code_hash()``; a miss (the
     kernel is about to be compiled) says so once per process at a terminal
-    (``COMPILING_NOTICE``)."""
+    (``COMPILING_NOTICE``).
+
+    Processes that miss the same kernel at once (test workers, sweep workers after an
+    install) compile it once: a miss takes the kernel's lock file beside its index (waiting
+    while another process holds it), looks again, and compiles only if it is still missing,
+    holding the lock until the result is saved; the others then load it. The call graph has
+    no cycles, so a process waits only for kernels below the ones it holds."""
 
     def _index_key(self, sig: Any, codegen: Any) -> tuple[Any, ...]:
         return (*super()._index_key(sig, codegen), code_hash())
 
+    def _lock_path(self) -> str:
+        return os.path.join(self._cache_path, self._cache_file._index_name + ".lock")
+
     def load_overload(self, sig: Any, target_context: Any) -> Any:
         loaded = super().load_overload(sig, target_context)
+        if loaded is None and _acquire(self._lock_path()):
+            loaded = super().load_overload(sig, target_context)  # saved while this waited
+            if loaded is not None:
+                _release(self._lock_path())
         if loaded is None:
             _tell_compiling()
         return loaded
+
+    def save_overload(self, sig: Any, data: Any) -> None:
+        try:
+            super().save_overload(sig, data)
+        finally:
+            _release(self._lock_path())
 
 
 def njit(*args: Any, **options: Any) -> Any:

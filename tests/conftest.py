@@ -13,6 +13,8 @@ from __future__ import annotations
 import io
 import os
 import signal
+import subprocess
+import sys
 from collections.abc import Callable, Sequence
 from contextlib import redirect_stderr, redirect_stdout
 from pathlib import Path
@@ -26,12 +28,37 @@ from wheelset_mj.config.params import Params, SupportKind, reference_params
 os.environ.setdefault("MPLBACKEND", "Agg")  # as the CLI selects it: the figures are files
 
 
+# the first Simulation(): the native callback and the kernels of a first run, compiled into
+# numba's cache by one process while the workers start (kernel_cache's lock: a worker that
+# needs one of them meanwhile waits for it, then loads it, instead of compiling it again)
+WARMUP = "from wheelset_mj import Simulation, load_params; Simulation(load_params(), 30.0)"
+_warmup: list[subprocess.Popen[bytes]] = []
+
+
 def pytest_configure(config: pytest.Config) -> None:
     """Under pytest-xdist, Python's SIGINT handler again: xdist's workers ignore SIGINT, and a
     process they spawn would inherit the ignored signal (the Ctrl-C tests' children then never
-    stop)."""
+    stop). On xdist's controller, ``WARMUP`` in a process of its own (a cold cache after a
+    clone otherwise has every worker compile the callback, about a minute each)."""
     if os.environ.get("PYTEST_XDIST_WORKER"):
         signal.signal(signal.SIGINT, signal.default_int_handler)
+    elif getattr(config.option, "numprocesses", None):
+        _warmup.append(
+            subprocess.Popen(
+                [sys.executable, "-c", WARMUP],
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+        )
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    """The warm-up process stopped if it still runs (a short selection of tests)."""
+    for process in _warmup:
+        if process.poll() is None:
+            process.terminate()
+        process.wait()
 
 
 class CliRun(NamedTuple):
