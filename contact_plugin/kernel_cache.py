@@ -17,6 +17,10 @@ once; going back to former code finds its entries.
 Parsing every module takes a moment, so the hash is kept in ``__pycache__`` beside the digest
 of the raw sources it was computed from (``MEMO_NAME``), and read back while they are unchanged.
 
+Processes that miss the same kernel at once (test workers, a sweep's workers after an
+install) compile it once: ``CodeKeyedCache`` holds a lock file beside the kernel's index from
+the miss to the save, and a process that waited for it loads the saved kernel.
+
 ``njit(...)`` is numba's, with ``cache=True`` meaning this cache. ``cached_cfunc(signature)``
 compiles a ``cfunc`` through the same cache (numba's own ``cfunc(cache=True)`` keyed the same
 way); a closure's captured values are part of numba's key already.

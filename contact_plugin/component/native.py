@@ -45,7 +45,11 @@ law's Hertz part and ``apply_ft_nb`` are inlined: ``inline="always"``), and
 ``pairs_passive_nb`` is compiled without numba's reference counting (``_nrt=False``): every
 array it touches is a view on MuJoCo's memory owned by no one, and the counts cost a call
 around each view (its callees that may allocate keep them: ``creep_law_nb``,
-``profile_wheel_law_nb``, the support-motion kernels). ``scripts/perf_callback.py`` profiles it.
+``profile_wheel_law_nb``, the support-motion kernels). Only the hot path is inlined: each
+inlined copy is typed and lowered again inside ``pairs_passive_nb``, so the cold branches (a
+profile pair's points, the flange spring) call ``apply_ft_nb`` compiled once, and the laws are
+calls (``creep_law_nb``), which keeps the callback's first compilation near a minute of CPU.
+``scripts/perf_callback.py`` profiles it.
 
 A profile pair (``PairSlot.PROFILE`` >= 0) takes steps 2-3 from
 ``contact_plugin.component.profile_law``: up to ``MAX_CONTACTS`` contact points, each with its

@@ -194,3 +194,34 @@ def test_the_hash_follows_code_and_not_docstrings(tmp_path):
     assert [i for i in changed if i not in base] == [
         i for i in changed if i.startswith("mechanics/hertz: code ")
     ]
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="no flock: each process compiles")
+def test_a_kernel_compiled_elsewhere_is_waited_for_then_its_lock_is_taken(tmp_path, monkeypatch):
+    """The compile lock (``kernel_cache._acquire``): while another holder has the lock file
+    (an own open file description stands for a second process: flock locks conflict between
+    descriptions), taking it waits and gives up after ``LOCK_TIMEOUT``; once that holder is
+    gone it is taken at once, and ``_release`` frees it for the next one."""
+    import fcntl
+    import time
+
+    from contact_plugin import kernel_cache as kc
+
+    monkeypatch.setattr(kc, "LOCK_TIMEOUT", 0.3)
+    path = str(tmp_path / "index" / "kernel.nbi.lock")
+    assert kc._acquire(path)  # nobody holds it: taken (its folder made)
+    kc._release(path)
+    other = os.open(path, os.O_RDWR)
+    fcntl.flock(other, fcntl.LOCK_EX)
+    start = time.monotonic()
+    assert not kc._acquire(path)  # held elsewhere: waited LOCK_TIMEOUT, then gave up
+    assert time.monotonic() - start >= 0.3
+    assert path not in kc._held
+    os.close(other)  # the other holder is gone
+    assert kc._acquire(path)
+    assert not kc._acquire(path)  # already held by this process: not taken twice
+    kc._release(path)
+    assert path not in kc._held
+    again = os.open(path, os.O_RDWR)
+    fcntl.flock(again, fcntl.LOCK_EX | fcntl.LOCK_NB)  # free: raises if still held
+    os.close(again)
