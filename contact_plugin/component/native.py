@@ -45,7 +45,11 @@ law's Hertz part and ``apply_ft_nb`` are inlined: ``inline="always"``), and
 ``pairs_passive_nb`` is compiled without numba's reference counting (``_nrt=False``): every
 array it touches is a view on MuJoCo's memory owned by no one, and the counts cost a call
 around each view (its callees that may allocate keep them: ``creep_law_nb``,
-``profile_wheel_law_nb``, the support-motion kernels). ``scripts/perf_callback.py`` profiles it.
+``profile_wheel_law_nb``, the support-motion kernels). Only the hot path is inlined: each
+inlined copy is typed and lowered again inside ``pairs_passive_nb``, so the cold branches (a
+profile pair's points, the flange spring) call ``apply_ft_nb`` compiled once, and the laws are
+calls (``creep_law_nb``), which keeps the callback's first compilation near a minute of CPU.
+``scripts/perf_callback.py`` profiles it.
 
 A profile pair (``PairSlot.PROFILE`` >= 0) takes steps 2-3 from
 ``contact_plugin.component.profile_law``: up to ``MAX_CONTACTS`` contact points, each with its
@@ -185,6 +189,12 @@ def _apply_with_reaction_nb(
             force, torque, point, support, cdof, subtree_com, body_parentid, body_rootid,
             body_dofnum, body_dofadr, dof_parentid, qfrc,
         )  # fmt: skip
+
+
+# the cold branches' copies (a profile pair's points, the flange spring) called, not inlined:
+# each inlined copy is typed and lowered again in pairs_passive_nb
+_apply_ft_call = njit(cache=True, _nrt=False)(apply_ft_nb.py_func)
+_apply_with_reaction_call = njit(cache=True, _nrt=False)(_apply_with_reaction_nb.py_func)
 
 
 @njit(cache=True)
@@ -356,7 +366,7 @@ def pairs_passive_nb(
                     point[i] = region[r0 + ContactOut.PX + i] + slots[PairSlot.ORIGIN + i]
                     force[i] = region[r0 + ContactOut.FX + i]
                     torque[i] = region[r0 + ContactOut.MX + i]
-                _apply_with_reaction_nb(
+                _apply_with_reaction_call(
                     force, torque, point, b, support, cdof, subtree_com, body_parentid,
                     body_rootid, body_dofnum, body_dofadr, dof_parentid, qfrc,
                 )  # fmt: skip
@@ -398,7 +408,7 @@ def pairs_passive_nb(
                 torque[0] = torque[1] = torque[2] = 0.0
                 for i in range(3):
                     point[i] = xpos[b, i]
-                apply_ft_nb(
+                _apply_ft_call(
                     force, torque, point, b, cdof, subtree_com, body_parentid, body_rootid,
                     body_dofnum, body_dofadr, dof_parentid, qfrc,
                 )  # fmt: skip
