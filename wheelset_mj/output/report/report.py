@@ -24,29 +24,11 @@ from typing import Any
 
 from wheelset_mj.atomic import write_text
 from wheelset_mj.config.params import Params
-from wheelset_mj.output import figures
-from wheelset_mj.output.figures_bogie_section import plot_bogie_section
-from wheelset_mj.output.figures_creep_laws import plot_creep_laws
-from wheelset_mj.output.figures_curves import plot_curves
-from wheelset_mj.output.figures_driven import plot_driven
-from wheelset_mj.output.figures_ride import plot_ride
-from wheelset_mj.output.figures_rig_section import plot_rig_design_section
-from wheelset_mj.output.figures_vehicles import plot_vehicles
 from wheelset_mj.output.report import record as rc
-from wheelset_mj.output.report import (
-    section_bogie,
-    section_creep_laws,
-    section_curves,
-    section_driven,
-    section_driven_nonlinear,
-    section_profiles,
-    section_ride,
-    section_rig_design,
-    section_vehicles,
-    sections,
-)
+from wheelset_mj.output.report import sections
 from wheelset_mj.output.report.record import BOGIE_LOAD
-from wheelset_mj.output.report.study_cache import StudyCache
+from wheelset_mj.output.report.section_cache import SectionCache, drawn_section, section_key
+from wheelset_mj.output.report.study_cache import StudyCache, study_key
 from wheelset_mj.output.report.study_pool import (
     Study,
     StudyFailure,
@@ -73,86 +55,145 @@ class ExtraSection:
     cost: float = 0.0
 
 
-EXTRA_SECTIONS = (
-    ExtraSection(
-        "real profiles",
-        section_profiles.compute,
-        section_profiles.render,
-        section_profiles.write_figure,
-        section_profiles.FIGURE,
-        "profiles_conicity.png",
-        cost=3.0,
-    ),
-    ExtraSection(
-        "driven rollers",
-        section_driven.compute,
-        section_driven.render,
-        plot_driven,
-        section_driven.FIGURE,
-        "driven_rollers.png",
-        cost=13.0,
-    ),
-    ExtraSection(
-        "driven rollers, nonlinear critical speeds",
-        section_driven_nonlinear.compute,
-        section_driven_nonlinear.render,
-        cost=27.0,
-    ),
-    ExtraSection(
-        "creep laws vs the exact theory",
-        section_creep_laws.compute,
-        section_creep_laws.render,
-        plot_creep_laws,
-        "creep_laws",
-        "creep_laws.png",
-        cost=11.0,
-    ),
-    ExtraSection(
-        "the bogie on track and rollers",
-        section_bogie.compute,
-        section_bogie.render,
-        plot_bogie_section,
-        section_bogie.FIGURE,
-        "bogie.png",
-        cost=60.0,
-    ),
-    ExtraSection(
-        "scaled rigs and roller radius",
-        section_rig_design.compute,
-        section_rig_design.render,
-        plot_rig_design_section,
-        section_rig_design.FIGURE,
-        "rig_design.png",
-        cost=12.0,
-    ),
-    ExtraSection(
-        "the full car on track and on an eight-roller rig",
-        section_vehicles.compute,
-        section_vehicles.render,
-        plot_vehicles,
-        section_vehicles.FIGURE,
-        "vehicles.png",
-        cost=8.0,
-    ),
-    ExtraSection(
-        "curves on track and their emulation on a rig",
-        section_curves.compute,
-        section_curves.render,
-        plot_curves,
-        section_curves.FIGURE,
-        "curves.png",
-        cost=9.0,
-    ),
-    ExtraSection(
-        "one irregular track, on track and on a rig playing it back",
-        section_ride.compute,
-        section_ride.render,
-        plot_ride,
-        section_ride.FIGURE,
-        "ride.png",
-        cost=27.0,
-    ),
-)
+EXTRA_NAMES = (
+    "real profiles",
+    "driven rollers",
+    "driven rollers, nonlinear critical speeds",
+    "creep laws vs the exact theory",
+    "the bogie on track and rollers",
+    "scaled rigs and roller radius",
+    "the full car on track and on an eight-roller rig",
+    "curves on track and their emulation on a rig",
+    "one irregular track, on track and on a rig playing it back",
+)  # the names of ``EXTRA_SECTIONS``, in their order, known without importing their modules
+
+EXTRA_SECTIONS: tuple[ExtraSection, ...]  # built on first use (``__getattr__``)
+
+
+def _build_extra_sections() -> tuple[ExtraSection, ...]:
+    """Sections 7-15 (``EXTRA_SECTIONS``). Their modules import the simulation (MuJoCo, numba,
+    scipy), so they load only when a section is computed or drawn, not when every section is
+    kept as drawn (``section_cache``)."""
+    from wheelset_mj.output.figures_bogie_section import plot_bogie_section
+    from wheelset_mj.output.figures_creep_laws import plot_creep_laws
+    from wheelset_mj.output.figures_curves import plot_curves
+    from wheelset_mj.output.figures_driven import plot_driven
+    from wheelset_mj.output.figures_ride import plot_ride
+    from wheelset_mj.output.figures_rig_section import plot_rig_design_section
+    from wheelset_mj.output.figures_vehicles import plot_vehicles
+    from wheelset_mj.output.report import (
+        section_bogie,
+        section_creep_laws,
+        section_curves,
+        section_driven,
+        section_driven_nonlinear,
+        section_profiles,
+        section_ride,
+        section_rig_design,
+        section_vehicles,
+    )
+
+    extras = (
+        ExtraSection(
+            EXTRA_NAMES[0],
+            section_profiles.compute,
+            section_profiles.render,
+            section_profiles.write_figure,
+            section_profiles.FIGURE,
+            "profiles_conicity.png",
+            cost=3.0,
+        ),
+        ExtraSection(
+            EXTRA_NAMES[1],
+            section_driven.compute,
+            section_driven.render,
+            plot_driven,
+            section_driven.FIGURE,
+            "driven_rollers.png",
+            cost=13.0,
+        ),
+        ExtraSection(
+            EXTRA_NAMES[2],
+            section_driven_nonlinear.compute,
+            section_driven_nonlinear.render,
+            cost=27.0,
+        ),
+        ExtraSection(
+            EXTRA_NAMES[3],
+            section_creep_laws.compute,
+            section_creep_laws.render,
+            plot_creep_laws,
+            "creep_laws",
+            "creep_laws.png",
+            cost=11.0,
+        ),
+        ExtraSection(
+            EXTRA_NAMES[4],
+            section_bogie.compute,
+            section_bogie.render,
+            plot_bogie_section,
+            section_bogie.FIGURE,
+            "bogie.png",
+            cost=60.0,
+        ),
+        ExtraSection(
+            EXTRA_NAMES[5],
+            section_rig_design.compute,
+            section_rig_design.render,
+            plot_rig_design_section,
+            section_rig_design.FIGURE,
+            "rig_design.png",
+            cost=12.0,
+        ),
+        ExtraSection(
+            EXTRA_NAMES[6],
+            section_vehicles.compute,
+            section_vehicles.render,
+            plot_vehicles,
+            section_vehicles.FIGURE,
+            "vehicles.png",
+            cost=8.0,
+        ),
+        ExtraSection(
+            EXTRA_NAMES[7],
+            section_curves.compute,
+            section_curves.render,
+            plot_curves,
+            section_curves.FIGURE,
+            "curves.png",
+            cost=9.0,
+        ),
+        ExtraSection(
+            EXTRA_NAMES[8],
+            section_ride.compute,
+            section_ride.render,
+            plot_ride,
+            section_ride.FIGURE,
+            "ride.png",
+            cost=27.0,
+        ),
+    )
+    return extras
+
+
+def _extra_sections() -> tuple[ExtraSection, ...]:
+    """``EXTRA_SECTIONS`` as it is now (a test may have substituted its own), built if not yet."""
+    if "EXTRA_SECTIONS" not in globals():
+        globals()["EXTRA_SECTIONS"] = _build_extra_sections()
+    return globals()["EXTRA_SECTIONS"]
+
+
+def _extra_names() -> tuple[str, ...]:
+    """The names of ``EXTRA_SECTIONS`` without building it (a substituted tuple's own)."""
+    built = globals().get("EXTRA_SECTIONS")
+    return EXTRA_NAMES if built is None else tuple(x.name for x in built)
+
+
+def __getattr__(name: str) -> Any:
+    """``EXTRA_SECTIONS`` built on first use (PEP 562)."""
+    if name == "EXTRA_SECTIONS":
+        return _extra_sections()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def numbered(markdown: str, number: int) -> str:
@@ -186,6 +227,15 @@ class Report:
         return str(path)
 
 
+FIRST_NAMES = (
+    "Tables 1-4",
+    "geometry and creepages",
+    "linear stability",
+    "hunting simulations",
+    "contact patches",
+    "nonlinear hunting",
+)  # the studies of sections 1-6, in their order
+
 # about the wall time of each of the first six studies in one process, quiet machine [s]
 COSTS = {
     "Tables 1-4": 0.5,
@@ -207,12 +257,14 @@ def make_report(
 ) -> Report:
     """Run every section and write ``out_dir/report.md``; returns the ``Report``.
 
-    ``reuse``: read back the studies a former run in ``out_dir`` kept for the same parameters,
-    code and data (``study_cache``; only figures and text are made again); False computes
-    every study. ``jobs``: worker processes computing the studies side by side (``study_pool``;
-    None: one per core; 1: one after another in this process); the numbers do not depend on
-    it. A study that gave no record (its worker died, it raised) is a section saying so, listed
-    in ``failed``; the others are complete.
+    ``reuse``: keep the sections a former run in ``out_dir`` drew for the same study, drawing
+    code and options (``section_cache``: nothing drawn, no study read), and read back the
+    studies it kept for the same parameters, code and data (``study_cache``; only their figures
+    and text are made again); False computes every study and draws every section. ``jobs``:
+    worker processes computing the studies side by side (``study_pool``; None: one per core; 1:
+    one after another in this process); the numbers do not depend on it. A study that gave no
+    record (its worker died, it raised) is a section saying so, listed in ``failed``; the
+    others are complete.
 
     ``numbers``: ``creepage_factor`` {paper, exact} [-], ``critical_speeds_kmh`` {case: per
     load [km/h]}, ``hunting_indices`` {run: wheelset_mj.analysis.indices summary}.
@@ -221,19 +273,38 @@ def make_report(
     out.mkdir(parents=True, exist_ok=True)
     report = Report(out_dir=out)
     studies = StudyCache(out, enabled=reuse)
-    report.reused = studies.hits
-    workers = default_workers() if jobs is None else jobs
+    drawn = SectionCache(out, enabled=reuse)
     start = time.perf_counter()
     estimates = studies.timings()
+    number = {name: k for k, name in enumerate((*FIRST_NAMES, *_extra_names()), 1)}
+    made: dict[int, _Section] = {}
+    keys: dict[str, str] = {}  # {section name: its key in ``drawn``}
+    render_seconds = 0.0
+
+    def kept(name: str, key: Any) -> _Section | None:
+        """Section ``name`` as a former run drew it from study key ``key``, if it is kept."""
+        keys[name] = section_key(name, study_key(name, key), (number[name],))
+        found = drawn.read(name, keys[name])
+        if found is None:
+            return None
+        made[number[name]] = _Section(
+            found.text, [out / f for f, _ in found.figures], list(found.recordings), found.numbers
+        )
+        return made[number[name]]
+
     stability = Study("linear stability", params, rc.compute_stability, (params,))
-    later = _records([stability], studies, 1, progress, estimates, None)  # the hunting
-    rec = later[stability.name]  # runs' speed is taken from it
-    speed = rc.hunting_speed({} if isinstance(rec, StudyFailure) else rec.table())
-    extras = EXTRA_SECTIONS  # read once: the tests substitute their own
-    plan = [
+    later: dict[str, Any] = {}
+    section = kept(stability.name, stability.key)
+    if section is not None:
+        table = section.numbers["critical_speeds_kmh"]
+    else:
+        later = _records([stability], studies, 1, progress, estimates, None)  # the hunting
+        rec = later[stability.name]  # runs' speed is taken from it
+        table = {} if isinstance(rec, StudyFailure) else rec.table()
+    speed = rc.hunting_speed(table)
+    first = [
         Study("Tables 1-4", params, rc.compute_tables, (params,)),
         Study("geometry and creepages", params, rc.compute_geometry, (params,)),
-        stability,
         Study(
             "hunting simulations",
             (params, speed, record),
@@ -244,16 +315,26 @@ def make_report(
         Study("contact patches", params, rc.compute_patches, (params,)),
         Study("nonlinear hunting", params, rc.compute_bifurcation, (params,), progress=True),
     ]
-    plan = [dataclasses.replace(s, cost=COSTS.get(s.name, 0.0)) for s in plan]
-    plan += [Study(x.name, params, x.compute, (params,), True, x.cost) for x in extras]
-    number = {s.name: k for k, s in enumerate(plan, 1)}
-    made: dict[int, _Section] = {}
-    render_seconds = 0.0
+    first = [s for s in first if kept(s.name, s.key) is None]
+    extra_names = [x for x in _extra_names() if kept(x, params) is None]
+    extras = _extra_sections() if extra_names else ()  # their modules: only to draw one
+    plan = [dataclasses.replace(s, cost=COSTS.get(s.name, 0.0)) for s in first]
+    plan += [
+        Study(x.name, params, x.compute, (params,), True, x.cost)
+        for x in extras
+        if x.name in extra_names
+    ]
 
-    def task(name: str, rec: Any) -> _SectionTask:
+    def make(name: str, rec: Any) -> None:
+        """Section ``name``'s figures and text, kept in ``drawn`` unless its study failed."""
         k = number[name]
-        extra = extras[k - len(FIRST_SECTIONS) - 1] if k > len(FIRST_SECTIONS) else None
-        return _SectionTask(out, k, rec, extra)
+        extra = extras[k - len(FIRST_NAMES) - 1] if k > len(FIRST_NAMES) else None
+        made[k] = section = _make_section(_SectionTask(out, k, rec, extra))
+        if not isinstance(rec, StudyFailure):
+            drawing = drawn_section(
+                section.text, section.figures, section.recordings, section.numbers
+            )
+            drawn.keep(name, keys[name], drawing)
 
     def render(name: str, rec: Any) -> None:
         """Section ``name``'s figures and text, as soon as its study is there."""
@@ -261,17 +342,19 @@ def make_report(
         begin = time.perf_counter()
         if isinstance(rec, StudyFailure):
             report.failed.append(rec)
-        made[number[name]] = _make_section(task(name, rec))
+        make(name, rec)
         render_seconds += time.perf_counter() - begin
 
-    later.update(_records(plan[:2] + plan[3:], studies, workers, progress, estimates, render))
+    workers = (default_workers() if jobs is None else jobs) if plan else 1
+    later.update(_records(plan, studies, workers, progress, estimates, render))
     begin = time.perf_counter()
     report.failed.extend(r for r in later.values() if isinstance(r, StudyFailure))
     for name, rec in later.items():  # the studies read back: made here (on two workers their
-        made[number[name]] = _make_section(task(name, rec))  # start-up cost what they saved)
+        make(name, rec)  # start-up cost what they saved)
     render_seconds += time.perf_counter() - begin
     order = [made[k] for k in sorted(made)]
     report.failed.sort(key=lambda f: number[f.name])
+    report.reused = [*drawn.hits, *studies.hits]
     report.figures = [f for m in order for f in m.figures]
     report.recordings = [r for m in order for r in m.recordings]
     for m in order:
@@ -280,7 +363,10 @@ def make_report(
     report.sections += [m.text for m in order]  # first, then the sections in their order
     path = out / "report.md"
     write_text(path, report.markdown(), "--out")
-    reused = f", {len(studies.hits)} studies reused" if studies.hits else ""
+    reused = f", {len(report.reused)} studies reused" if report.reused else ""
+    if drawn.hits:
+        restored = f", {len(drawn.restored)} figures restored" if drawn.restored else ""
+        reused += f" ({len(drawn.hits)} sections kept as drawn{restored})"
     failed = f", {len(report.failed)} FAILED" if report.failed else ""
     rc.log(
         f"compare: wrote {path} in {time.perf_counter() - start:.1f} s (figures and text "
@@ -374,12 +460,16 @@ def _geometry(report: Report, rec: rc.GeometryRecord) -> str:
 
 
 def _stability(report: Report, rec: rc.StabilityRecord) -> str:
+    from wheelset_mj.output import figures
+
     report.numbers["critical_speeds_kmh"] = rec.table()
     figures.plot_stability(rec.plotted, report.figure("stability.png"))
     return sections.section_stability(rec, "stability.png")
 
 
 def _hunting(report: Report, rec: rc.HuntingRecord) -> str:
+    from wheelset_mj.output import figures
+
     report.recordings.extend(r.recording for r in rec.runs if r.recording is not None)
     report.numbers["hunting_indices"] = {r.label: r.indices for r in rec.runs}
     figures.plot_hunting(rec.runs, rec.speed, report.figure("hunting.png"))
@@ -387,11 +477,15 @@ def _hunting(report: Report, rec: rc.HuntingRecord) -> str:
 
 
 def _patches(report: Report, rec: rc.PatchesRecord) -> str:
+    from wheelset_mj.output import figures
+
     figures.plot_contact_patches(rec.cases, report.figure("contact_patches.png"))
     return sections.section_patches(rec, "contact_patches.png")
 
 
 def _bifurcation(report: Report, rec: rc.BifurcationRecord) -> str:
+    from wheelset_mj.output import figures
+
     names = {}
     for kinematics, results in rec.results.items():
         names[kinematics] = f"bifurcation_{kinematics}.png"

@@ -34,7 +34,6 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from wheelset_mj.analysis.hunting.parallel import TaskFailure, default_jobs, process_map
 from wheelset_mj.output.report.study_cache import StudyCache
 from wheelset_mj.sim import signals
 
@@ -75,7 +74,9 @@ class StudyFailure:
 
 def default_workers() -> int:
     """The worker processes of a report: one per core available to this process."""
-    return default_jobs()
+    from wheelset_mj.analysis.hunting.parallel import default_jobs  # imports scipy: only
+
+    return default_jobs()  # when a study is computed
 
 
 def _timed(studies: Sequence[Study], progress: Progress, index: int) -> tuple[Any, float]:
@@ -101,6 +102,8 @@ def compute_studies(
     and handed to ``on_record(name, record or StudyFailure)`` then (while the workers go on
     with the next studies). ``estimates``: {name: wall time [s]} of a former run, the order
     and the time left."""
+    from wheelset_mj.analysis.hunting.parallel import TaskFailure, process_map
+
     known = estimates or {}
 
     def cost(s: Study) -> float:
