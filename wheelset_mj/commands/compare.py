@@ -36,8 +36,10 @@ def register(sub: Any, parent: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--recompute",
         action="store_true",
-        help="compute every study again (default: reuse the studies kept in DIR/.studies for the "
-        "same parameters, code and data; the single wheelset's report)",
+        help="compute every study and draw every section again (default: reuse the studies kept "
+        "in DIR/.studies for the same parameters, code and data, and the sections drawn in "
+        "DIR/.sections from the same studies with the same drawing code; the single wheelset's "
+        "report)",
     )
     p.add_argument(
         "--jobs",

@@ -365,7 +365,8 @@ def make_report(
     write_text(path, report.markdown(), "--out")
     reused = f", {len(report.reused)} studies reused" if report.reused else ""
     if drawn.hits:
-        restored = f", {len(drawn.restored)} figures restored" if drawn.restored else ""
+        n = len(drawn.restored)
+        restored = f", {n} figure{'s' * (n != 1)} copied back" if n else ""
         reused += f" ({len(drawn.hits)} sections kept as drawn{restored})"
     failed = f", {len(report.failed)} FAILED" if report.failed else ""
     rc.log(
