@@ -102,7 +102,9 @@ def compute_studies(
     and handed to ``on_record(name, record or StudyFailure)`` then (while the workers go on
     with the next studies). ``estimates``: {name: wall time [s]} of a former run, the order
     and the time left."""
-    from wheelset_mj.analysis.hunting.parallel import TaskFailure, process_map
+    if not studies:
+        return {}
+    from wheelset_mj.analysis.hunting.parallel import TaskFailure, process_map  # scipy: only
 
     known = estimates or {}
 

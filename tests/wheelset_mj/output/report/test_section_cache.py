@@ -241,7 +241,8 @@ def test_a_rerun_with_nothing_changed_imports_no_simulation_and_no_matplotlib(
     compare_run, tmp_path
 ):
     """``compare`` into the session's report folder (copied), in a process of its own: every
-    section kept, and neither MuJoCo, numba, scipy nor matplotlib imported."""
+    section kept, and neither MuJoCo, scipy, matplotlib nor a numba kernel imported (the
+    command's stop-signal guard loads numba's event module, ``wheelset_mj.sim.signals``)."""
     import subprocess
     import sys
 
@@ -252,7 +253,8 @@ def test_a_rerun_with_nothing_changed_imports_no_simulation_and_no_matplotlib(
         "from wheelset_mj.cli import main\n"
         f"code = main(['compare', '--out', {str(out)!r}, '--no-recordings'])\n"
         "heavy = sorted({m.split('.')[0] for m in sys.modules} & "
-        "{'mujoco', 'numba', 'scipy', 'matplotlib'})\n"
+        "{'mujoco', 'scipy', 'matplotlib'})\n"
+        "heavy += [m for m in sys.modules if m.startswith('contact_plugin.')]\n"
         "print(code, heavy)\n"
     )
     done = subprocess.run(
