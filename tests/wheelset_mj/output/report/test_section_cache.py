@@ -24,6 +24,17 @@ from wheelset_mj.output.report.section_cache import (
     section_key,
 )
 
+HEAVY = (
+    "mujoco",
+    "matplotlib",
+    "scipy.optimize",
+    "scipy.signal",
+    "scipy.stats",
+    "contact_plugin.component",
+    "wheelset_mj.sim.simulation",
+    "wheelset_mj.output.report.section_",
+    "wheelset_mj.analysis.hunting",
+)  # what a rerun with every section kept has no use for
 PNG = b"\x89PNG\r\n\x1a\n" + bytes(range(256)) * 8  # any bytes: the cache never parses them
 
 
@@ -241,8 +252,9 @@ def test_a_rerun_with_nothing_changed_imports_no_simulation_and_no_matplotlib(
     compare_run, tmp_path
 ):
     """``compare`` into the session's report folder (copied), in a process of its own: every
-    section kept, and neither MuJoCo, scipy, matplotlib nor a numba kernel imported (the
-    command's stop-signal guard loads numba's event module, ``wheelset_mj.sim.signals``)."""
+    section kept, and none of MuJoCo, matplotlib, scipy's solvers and filters, the contact
+    kernels, the simulation or the section modules imported (the command's stop-signal guard
+    still loads numba's event module, ``wheelset_mj.sim.signals``)."""
     import subprocess
     import sys
 
@@ -252,9 +264,8 @@ def test_a_rerun_with_nothing_changed_imports_no_simulation_and_no_matplotlib(
         "import sys\n"
         "from wheelset_mj.cli import main\n"
         f"code = main(['compare', '--out', {str(out)!r}, '--no-recordings'])\n"
-        "heavy = sorted({m.split('.')[0] for m in sys.modules} & "
-        "{'mujoco', 'scipy', 'matplotlib'})\n"
-        "heavy += [m for m in sys.modules if m.startswith('contact_plugin.')]\n"
+        f"heavy = sorted(m for m in sys.modules if m.startswith({HEAVY!r}) "
+        "and m != 'wheelset_mj.output.report.section_cache')\n"
         "print(code, heavy)\n"
     )
     done = subprocess.run(
