@@ -1181,5 +1181,3 @@ def _build_with_pairs(
     roller_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, ROLLER_BODY)
     roller_mocap = int(model.body_mocapid[roller_id]) if roller_id >= 0 else -1
     return BuiltModel(model=model, spec=spec, wheelset_body=body_id, roller_mocap=roller_mocap)
-
-
