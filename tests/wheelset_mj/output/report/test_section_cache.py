@@ -32,9 +32,13 @@ HEAVY = (
     "scipy.stats",
     "contact_plugin.component",
     "wheelset_mj.sim.simulation",
-    "wheelset_mj.output.report.section_",
     "wheelset_mj.analysis.hunting",
-)  # what a rerun with every section kept has no use for
+    *(
+        f"wheelset_mj.output.report.{path.stem}"
+        for path in sorted((ROOT / "wheelset_mj" / "output" / "report").glob("section_*.py"))
+        if path.stem != "section_cache"
+    ),
+)  # what a rerun with every section kept has no use for (every section module)
 PNG = b"\x89PNG\r\n\x1a\n" + bytes(range(256)) * 8  # any bytes: the cache never parses them
 
 
@@ -264,8 +268,7 @@ def test_a_rerun_with_nothing_changed_imports_no_simulation_and_no_matplotlib(
         "import sys\n"
         "from wheelset_mj.cli import main\n"
         f"code = main(['compare', '--out', {str(out)!r}, '--no-recordings'])\n"
-        f"heavy = sorted(m for m in sys.modules if m.startswith({HEAVY!r}) "
-        "and m != 'wheelset_mj.output.report.section_cache')\n"
+        f"heavy = sorted(m for m in sys.modules if m.startswith({HEAVY!r}))\n"
         "print(code, heavy)\n"
     )
     done = subprocess.run(
