@@ -53,6 +53,16 @@ def pytest_configure(config: pytest.Config) -> None:
         )
 
 
+# tests of kernels called on their own, without MuJoCo's callback: run first, so that on a cold
+# cache the workers compile these while WARMUP compiles the callback the other tests wait for
+CALLBACK_FREE = ("tests/contact_plugin/mechanics/", "tests/contact_plugin/geometry/")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """``CALLBACK_FREE`` tests first, the order otherwise kept (the sort is stable)."""
+    items.sort(key=lambda item: not item.nodeid.startswith(CALLBACK_FREE))
+
+
 def pytest_unconfigure(config: pytest.Config) -> None:
     """The warm-up process stopped if it still runs (a short selection of tests)."""
     for process in _warmup:
