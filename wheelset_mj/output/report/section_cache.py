@@ -33,7 +33,6 @@ import contextlib
 import hashlib
 import os
 import pickle
-import re
 import sys
 from dataclasses import dataclass
 from functools import cache
@@ -42,16 +41,13 @@ from pathlib import Path
 from typing import Any
 
 import wheelset_mj
-from wheelset_mj.atomic import atomic_target
+from wheelset_mj.atomic import OutputError, atomic_target
+from wheelset_mj.output.report.study_cache import UNREADABLE, slug
 
 FOLDER = ".sections"  # inside the report's folder
 COPIES = "figures"  # inside FOLDER: the figures' kept copies, by the SHA-256 of their bytes
 LIBRARIES = ("matplotlib", "numpy", "pillow")  # whose versions change the drawn bytes
 MPL_VARIABLES = ("MPLBACKEND", "MATPLOTLIBRC", "MPLCONFIGDIR")
-
-
-def _slug(name: str) -> str:
-    return re.sub(r"[^a-z0-9]+", "_", name.lower()).strip("_")
 
 
 @dataclass(frozen=True)
@@ -137,7 +133,7 @@ class SectionCache:
 
     def path(self, name: str, key: str) -> Path:
         """Where section ``name`` of key ``key`` is kept."""
-        return self.folder / f"{_slug(name)}-{key}.pkl"
+        return self.folder / f"{slug(name)}-{key}.pkl"
 
     def _copy(self, digest: str, suffix: str) -> Path:
         return self.folder / COPIES / f"{digest}{suffix}"
@@ -153,7 +149,7 @@ class SectionCache:
         try:
             with self.path(name, key).open("rb") as handle:
                 drawn = pickle.load(handle)
-        except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError):
+        except UNREADABLE:
             return None
         if not isinstance(drawn, Drawn) or not all(p.is_file() for p in drawn.recordings):
             return None
@@ -184,28 +180,18 @@ class SectionCache:
         """Keep section ``name`` of key ``key`` as ``drawn`` (its figures read from the report
         folder). Anything the disk refuses is left out (no part left behind): the next run
         draws the section again."""
-        scratch: list[Path] = []
         try:
             for figure, digest in drawn.figures:
                 copy = self._copy(digest, Path(figure).suffix)
                 if not copy.is_file() or _sha256(copy) != digest:
-                    self._write(copy, (self.out_dir / figure).read_bytes(), scratch)
-            self._write(self.path(name, key), pickle.dumps(drawn, pickle.HIGHEST_PROTOCOL), scratch)
-        except (OSError, pickle.PicklingError, TypeError, AttributeError):
-            for path in scratch:
-                with contextlib.suppress(OSError):
-                    path.unlink(missing_ok=True)
-
-    @staticmethod
-    def _write(path: Path, data: bytes, scratch: list[Path]) -> None:
-        temp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-        scratch.append(temp)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with temp.open("wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        temp.replace(path)
+                    data = (self.out_dir / figure).read_bytes()
+                    with atomic_target(copy) as temp:
+                        temp.write_bytes(data)
+            entry = pickle.dumps(drawn, pickle.HIGHEST_PROTOCOL)
+            with atomic_target(self.path(name, key)) as temp:
+                temp.write_bytes(entry)
+        except (OSError, OutputError, pickle.PicklingError, TypeError, AttributeError):
+            pass  # atomic_target removed its temporary file: the section is drawn next time
 
 
 def drawn_section(

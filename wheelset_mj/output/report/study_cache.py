@@ -60,8 +60,13 @@ def study_key(name: str, params: Any) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
-def _slug(name: str) -> str:
+def slug(name: str) -> str:
+    """``name`` as a file-name part: lower case, each run of other characters one ``_``."""
     return re.sub(r"[^a-z0-9]+", "_", name.lower()).strip("_")
+
+
+# what reading back a kept pickle may raise: the entry is then a miss (computed or drawn again)
+UNREADABLE = (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError)
 
 
 class StudyCache:
@@ -75,7 +80,7 @@ class StudyCache:
 
     def path(self, name: str, params: Any) -> Path:
         """Where study ``name`` on ``params`` is kept."""
-        return self.folder / f"{_slug(name)}-{study_key(name, params)}.pkl"
+        return self.folder / f"{slug(name)}-{study_key(name, params)}.pkl"
 
     def get(self, name: str, params: Any, compute: Callable[[], T]) -> T:
         """The record of study ``name`` on ``params``: read back if kept, else ``compute()``d
@@ -97,7 +102,7 @@ class StudyCache:
         try:
             with path.open("rb") as handle:
                 record = pickle.load(handle)
-        except (OSError, EOFError, pickle.UnpicklingError, AttributeError, ImportError):
+        except UNREADABLE:
             return None  # unreadable: computed again
         self.hits.append(name)
         return (record,)
@@ -140,4 +145,4 @@ class StudyCache:
             pass
 
 
-__all__ = ["FOLDER", "TIMINGS", "StudyCache", "code_digest", "study_key"]
+__all__ = ["FOLDER", "TIMINGS", "UNREADABLE", "StudyCache", "code_digest", "slug", "study_key"]
