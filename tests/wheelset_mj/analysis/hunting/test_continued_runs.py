@@ -2,7 +2,7 @@
 ``runs.continued_verdict``): its outcome equals the one of a run from the start per duration
 (``runs.repeat_unsettled`` over ``runs.run_from_start``), every field but the wall time, for
 runs that settle at once, after one or two doublings, never (growing at 4 x duration), and
-that derail or diverge in a later window."""
+that derail or diverge in a later window; the bogie and the car on track and rollers."""
 
 import dataclasses
 
@@ -101,3 +101,17 @@ def test_a_divergence_after_a_window_end_is_the_next_windows_verdict(offset: int
     out = continued_verdict(spec, sim, observers=(blow,))
     assert out == reference and out.status == "diverged"
     assert out.duration == (DURATION if offset < 0 else 2.0 * DURATION)
+
+
+@pytest.mark.parametrize("support", ["track", "rollers"])
+@pytest.mark.parametrize("vehicle", ["bogie", "car"])
+def test_a_vehicle_s_continued_run_gives_the_outcome_of_runs_from_the_start(
+    vehicle: str, support: str
+) -> None:
+    """The bogie and the car (their leading wheelset classified) on track and on rollers at
+    40 m/s: unsettled over 0.5 s and 1 s, settled at 2 s; continued, the same outcome."""
+    params = load_params("cooperrider_bogie").with_support(support)
+    spec = sweep_specs(params, [40.0], "linear", "exact", duration=DURATION, vehicle=vehicle)[0]
+    out = run_one(spec)
+    assert out == _reference(spec)  # every field but wall_time
+    assert (out.duration, out.status) == (2.0, "completed")
